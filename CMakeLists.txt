@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.18)
+project(vibrotemp VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: campaigns are 1e8-1e9 steps.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+option(VT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+add_compile_options(-Wall -Wextra)
+if(VT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Catch2 2 REQUIRED)
+
+# The library every tool links: physics, formats, statistics.
+file(GLOB VT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.cpp ${CMAKE_SOURCE_DIR}/lib/*/*.cpp)
+add_library(vibrotemp STATIC ${VT_LIB_SOURCES})
+target_include_directories(vibrotemp PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(vibrotemp PUBLIC Eigen3::Eigen GSL::gsl Boost::program_options)
+configure_file(${CMAKE_SOURCE_DIR}/lib/version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp)
+
+# One thin main per binary: tools/<name>.cpp -> bin/<name>.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+file(GLOB VT_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
+foreach(src ${VT_TOOL_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE vibrotemp)
+  list(APPEND VT_TOOLS ${name})
+endforeach()
+
+# Benchmarks: bench/<name>.cpp -> bin/bench-<name>; not part of the tests.
+file(GLOB VT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+foreach(src ${VT_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench-${name} ${src})
+  target_link_libraries(bench-${name} PRIVATE vibrotemp)
+endforeach()
+
+enable_testing()
+include(Catch)
+# Unit tests: every tests/unit/*.cpp in one Catch2 binary; test helpers in tests/support.
+file(GLOB VT_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
+add_executable(unit-tests ${VT_UNIT_SOURCES})
+target_include_directories(unit-tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(unit-tests PRIVATE vibrotemp Catch2::Catch2)
+catch_discover_tests(unit-tests)
+
+# Test-only generators (lattice walkers, ...): tests/gen/<name>.cpp -> bin/gen-<name>.
+file(GLOB VT_GEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/gen/*.cpp)
+foreach(src ${VT_GEN_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(gen-${name} ${src})
+  target_link_libraries(gen-${name} PRIVATE vibrotemp)
+  list(APPEND VT_TOOLS gen-${name})
+endforeach()
+
+# CLI and pipeline tests: each tests/cli/*.sh is one CTest case, run with the
+# binaries' folder and the source tree as arguments.
+file(GLOB VT_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli/*.sh)
+foreach(script ${VT_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name}
+           COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,480 @@
+#include "dem/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "dem/laws.hpp"
+#include "errors.hpp"
+
+namespace vt {
+
+namespace detail {
+
+// The one-species case: every parameter is a constant the compiler folds
+// into the loop, no per-pair look-up (SPEC §3: only the physics the scene has).
+struct OneSpecies {
+    double r, d, inv_m, inv_i, limit;
+    NormalLaw pair_law, wall_law;
+    double radius(std::size_t) const { return r; }
+    double inv_mass(std::size_t) const { return inv_m; }
+    double inv_inertia(std::size_t) const { return inv_i; }
+    NormalLaw pair(std::size_t, std::size_t) const { return pair_law; }
+    NormalLaw wall(std::size_t) const { return wall_law; }
+    double diameter(std::size_t) const { return d; }
+    double pair_limit(std::size_t, std::size_t) const { return limit; }
+};
+
+// Several species: per-disk arrays and a species-pair table.
+struct ManySpecies {
+    const double *r, *inv_m, *inv_i, *k, *eta, *kw, *etaw;
+    const std::uint8_t* sp;
+    std::size_t ns;
+    double max_overlap;
+    double radius(std::size_t i) const { return r[i]; }
+    double inv_mass(std::size_t i) const { return inv_m[i]; }
+    double inv_inertia(std::size_t i) const { return inv_i[i]; }
+    NormalLaw pair(std::size_t i, std::size_t j) const {
+        const std::size_t q = sp[i] * ns + sp[j];
+        return {k[q], eta[q]};
+    }
+    NormalLaw wall(std::size_t i) const { return {kw[sp[i]], etaw[sp[i]]}; }
+    double diameter(std::size_t i) const { return 2 * r[i]; }
+    double pair_limit(std::size_t i, std::size_t j) const { return max_overlap * 2 * std::min(r[i], r[j]); }
+};
+
+}  // namespace detail
+
+using detail::ManySpecies;
+using detail::OneSpecies;
+
+namespace {
+
+// Disks further than this above the bottom (no lid) have left the vessel.
+constexpr double escape_height_diameters = 1000;
+// Verlet skin, in units of the largest diameter.
+constexpr double skin_diameters = 0.5;
+
+// The contact evaluator shared by disk-disk and disk-wall contacts (sign
+// conventions in laws.hpp). dv*: relative velocity j - i, predicted (p) and
+// at the half step (h); spin*: w_i r_i + w_j r_j likewise. Returns the force
+// on j in (fx, fy) and F_t (the torque on each body is -F_t r).
+template <bool Friction>
+inline void contact(double delta, double nx, double ny, double dvxp, double dvyp, double spinp, double dvxh,
+                    double dvyh, double spinh, const NormalLaw& normal, const CoulombLaw& coulomb, double xi_dt,
+                    double* xi, double& fx, double& fy, double& ft) {
+    const double fn = normal.force(delta, dvxp * nx + dvyp * ny);
+    fx = fn * nx;
+    fy = fn * ny;
+    if constexpr (Friction) {
+        const double tx = -ny, ty = nx;
+        const double vtp = dvxp * tx + dvyp * ty - spinp, vth = dvxh * tx + dvyh * ty - spinh;
+        ft = coulomb.force(*xi, vth, vtp, fn, xi_dt);
+        fx += ft * tx;
+        fy += ft * ty;
+    } else {
+        (void)dvxh, (void)dvyh, (void)spinp, (void)spinh, (void)coulomb, (void)xi_dt, (void)xi;
+        ft = 0;
+    }
+}
+
+std::string describe(double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+}
+
+}  // namespace
+
+Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
+    : scene_(scene), n_(static_cast<std::size_t>(scene.particles())), forced_(std::move(forced)) {
+    for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.ax, &s_.ay, &vpx_, &vpy_}) v->assign(n_, 0);
+    if (scene_.friction())
+        for (auto* v : {&s_.w, &s_.alpha, &s_.xi_left, &s_.xi_right, &s_.xi_bottom, &s_.xi_lid, &wp_})
+            v->assign(n_, 0);
+    const std::size_t ns = scene_.species.size();
+    if (ns > 255) throw InputError(scene_.source + ": at most 255 species");
+    for (std::size_t a = 0; a < ns; ++a) {
+        const Species& sp = scene_.species[a];
+        for (long long c = 0; c < sp.count; ++c) {
+            radius_.push_back(sp.radius());
+            inv_mass_.push_back(1 / sp.mass);
+            inv_inertia_.push_back(1 / (0.5 * sp.mass * sp.radius() * sp.radius()));  // disk: I = m r^2 / 2
+            species_.push_back(static_cast<std::uint8_t>(a));
+        }
+        max_radius_ = std::max(max_radius_, sp.radius());
+        for (std::size_t b = 0; b < ns; ++b) {
+            ContactLaw law = scene_.pair_law(a, b);
+            k_.push_back(law.k);
+            eta_.push_back(law.eta);
+        }
+        ContactLaw wall = scene_.wall_law(a);
+        kw_.push_back(wall.k);
+        etaw_.push_back(wall.eta);
+    }
+    // External forces per cell (probe): f = (f/mg) m g along (ex, ey).
+    const Grid& grid = scene_.grid;
+    if (!forced_.empty()) cell_force_.assign(2 * static_cast<std::size_t>(grid.cells()), 0);
+    for (const ForceCell& fc : forced_) {
+        if (!grid.inside(fc.i, fc.j))
+            throw InputError("forced cell (" + std::to_string(fc.i) + "," + std::to_string(fc.j) +
+                             ") is outside the " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) + " grid");
+        const double f = fc.f_over_mg * scene_.reference_mass() * scene_.g;
+        cell_force_[2 * grid.index(fc.i, fc.j)] += f * fc.ex;
+        cell_force_[2 * grid.index(fc.i, fc.j) + 1] += f * fc.ey;
+    }
+    nb_.configure(n_, 2 * max_radius_, skin_diameters * 2 * max_radius_, scene_.width, scene_.friction());
+    initialise(scene_.seed);
+}
+
+void Engine::initialise(std::uint64_t seed) {
+    seed_ = seed;
+    Rng rng(seed);
+    const double d = 2 * max_radius_, spacing = 1.1 * d;
+    const std::size_t per_row = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(scene_.width / spacing)));
+    if (scene_.width < d) throw InputError(scene_.source + ": the vessel is narrower than a disk");
+    // Lattice sites in random order, so that species are not layered.
+    std::vector<std::size_t> site(n_);
+    for (std::size_t k = 0; k < n_; ++k) site[k] = k;
+    for (std::size_t k = n_; k > 1; --k) std::swap(site[k - 1], site[rng.below(k)]);
+    s_.t = 0;
+    s_.step = 0;
+    const double pitch = scene_.width / static_cast<double>(per_row);
+    for (std::size_t k = 0; k < n_; ++k) {
+        const std::size_t row = site[k] / per_row, col = site[k] % per_row;
+        const double x = (static_cast<double>(col) + 0.5) * pitch;
+        const double y = bottom() + max_radius_ + 0.05 * d + static_cast<double>(row) * spacing;
+        // At rest in the vessel frame (plus a little noise): starting at rest
+        // in the lab while the bottom moves at A omega would slam the whole
+        // bed into it.
+        place(k, x, y, rng.uniform() - 0.5, bottom_velocity() + rng.uniform() - 0.5);
+    }
+    if (!std::isnan(scene_.lid) && n_ > 0 && s_.y.back() + max_radius_ > bottom() + scene_.lid)
+        throw InputError(scene_.source + ": the disks do not fit under the lid (vessel.lid = " +
+                         describe(scene_.lid) + ")");
+    prepare();
+}
+
+void Engine::place(std::size_t k, double x, double y, double vx, double vy, double w) {
+    s_.x[k] = x;
+    s_.y[k] = y;
+    s_.vx[k] = vx;
+    s_.vy[k] = vy;
+    if (scene_.friction()) s_.w[k] = w;
+}
+
+double Engine::bottom() const { return scene_.amplitude * std::sin(scene_.omega * s_.t); }
+double Engine::bottom_velocity() const { return scene_.amplitude * scene_.omega * std::cos(scene_.omega * s_.t); }
+
+void Engine::prepare() {
+    if (scene_.friction()) {
+        std::fill(s_.xi_left.begin(), s_.xi_left.end(), 0);
+        std::fill(s_.xi_right.begin(), s_.xi_right.end(), 0);
+        std::fill(s_.xi_bottom.begin(), s_.xi_bottom.end(), 0);
+        std::fill(s_.xi_lid.begin(), s_.xi_lid.end(), 0);
+    }
+    nb_.configure(n_, 2 * max_radius_, skin_diameters * 2 * max_radius_, scene_.width, scene_.friction());
+    std::copy(s_.vx.begin(), s_.vx.end(), vpx_.begin());
+    std::copy(s_.vy.begin(), s_.vy.end(), vpy_.begin());
+    if (scene_.friction()) std::copy(s_.w.begin(), s_.w.end(), wp_.begin());
+    check_state();
+    std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
+    if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
+    xi_dt_ = 0;  // the initial forces do not advance the springs
+    dispatch_forces();
+}
+
+void Engine::fail(std::size_t k, const std::string& what) const {
+    std::ostringstream m;
+    m << "step " << s_.step << " (t = " << describe(s_.t) << "): particle " << k + 1 << " (species "
+      << scene_.species[species_[k]].name << ", x = " << describe(s_.x[k]) << ", y - y_bottom = "
+      << describe(s_.y[k] - bottom()) << "): " << what;
+    throw RuntimeFailure(m.str());
+}
+
+void Engine::report_overlap(std::size_t i, std::size_t j, double delta) const {
+    const double d = 2 * std::min(radius_[i], j < n_ ? radius_[j] : radius_[i]);
+    std::ostringstream m;
+    m << "overlap of " << describe(delta / d) << " diameters";
+    if (j < n_) m << " with particle " << j + 1;
+    else m << " with the " << (j == n_ ? "left wall" : j == n_ + 1 ? "right wall" : j == n_ + 2 ? "bottom" : "lid");
+    m << ", at or beyond run.max_overlap = " << describe(scene_.max_overlap)
+      << " (the contact is too soft for this impact, or the step too large)";
+    fail(i, m.str());
+}
+
+void Engine::check_state() const {
+    const double yb = bottom();
+    const double escape = escape_height_diameters * 2 * max_radius_;
+    for (std::size_t k = 0; k < n_; ++k) {
+        const double x = s_.x[k], h = s_.y[k] - yb, r = radius_[k];
+        if (!std::isfinite(x) || !std::isfinite(s_.y[k]) || !std::isfinite(s_.vx[k]) || !std::isfinite(s_.vy[k]))
+            fail(k, "non-finite position or velocity (NaN): the integration blew up");
+        if (x + r < 0 || x - r > scene_.width || h + r < 0)
+            fail(k, "left the vessel through a wall or the bottom");
+        if (!std::isnan(scene_.lid) ? h - r > scene_.lid : h > escape)
+            fail(k, std::isnan(scene_.lid) ? "left the vessel: more than " + describe(escape) +
+                                                 " above the bottom (shaking too violent for an open vessel?)"
+                                           : "left the vessel through the lid");
+    }
+}
+
+OneSpecies Engine::one_view() const {
+    const Species& sp = scene_.species.front();
+    const double r = sp.radius();
+    return {r, 2 * r, 1 / sp.mass, inv_inertia_.empty() ? 0 : inv_inertia_.front(), scene_.max_overlap * 2 * r,
+            NormalLaw{k_[0], eta_[0]}, NormalLaw{kw_[0], etaw_[0]}};
+}
+
+ManySpecies Engine::species_view() const {
+    return {radius_.data(), inv_mass_.data(), inv_inertia_.data(), k_.data(), eta_.data(), kw_.data(),
+            etaw_.data(), species_.data(), scene_.species.size(), scene_.max_overlap};
+}
+
+// Calls f(species_view, friction, forcing) with the variant of this scene as
+// types, so that each variant is its own instantiation of the step loop.
+template <class F>
+void Engine::with_variant(F&& f) {
+    auto physics = [&](auto species) {
+        const bool forcing = !forced_.empty();
+        if (scene_.friction()) {
+            if (forcing) f(species, std::true_type{}, std::true_type{});
+            else f(species, std::true_type{}, std::false_type{});
+        } else {
+            if (forcing) f(species, std::false_type{}, std::true_type{});
+            else f(species, std::false_type{}, std::false_type{});
+        }
+    };
+    if (scene_.multi_species) physics(species_view());
+    else physics(one_view());
+}
+
+void Engine::dispatch_forces() {
+    with_variant([this](auto species, auto friction, auto forcing) {
+        compute_forces<decltype(species), decltype(friction)::value, decltype(forcing)::value>(species);
+    });
+}
+
+void Engine::run(std::int64_t steps) {
+    with_variant([this, steps](auto species, auto friction, auto forcing) {
+        run_impl<decltype(species), decltype(friction)::value, decltype(forcing)::value>(species, steps);
+    });
+}
+
+template <class S, bool Friction, bool Forcing>
+void Engine::run_impl(const S& sp, std::int64_t steps) {
+    const std::size_t n = n_;
+    const double dt = scene_.dt, h = dt / 2;
+    double* __restrict x = s_.x.data();
+    double* __restrict y = s_.y.data();
+    double* __restrict vx = s_.vx.data();
+    double* __restrict vy = s_.vy.data();
+    double* __restrict ax = s_.ax.data();
+    double* __restrict ay = s_.ay.data();
+    double* __restrict px = vpx_.data();
+    double* __restrict py = vpy_.data();
+    xi_dt_ = dt;
+    for (std::int64_t step = 0; step < steps; ++step) {
+        // Kick and drift; the predicted end-of-step velocity v + a dt feeds
+        // the dashpots (second order, where the half-step velocity is first).
+        for (std::size_t k = 0; k < n; ++k) {
+            vx[k] += h * ax[k];
+            vy[k] += h * ay[k];
+            x[k] += dt * vx[k];
+            y[k] += dt * vy[k];
+            px[k] = vx[k] + h * ax[k];
+            py[k] = vy[k] + h * ay[k];
+        }
+        if constexpr (Friction) {
+            double* __restrict w = s_.w.data();
+            double* __restrict al = s_.alpha.data();
+            double* __restrict wp = wp_.data();
+            for (std::size_t k = 0; k < n; ++k) {
+                w[k] += h * al[k];
+                wp[k] = w[k] + h * al[k];
+            }
+        }
+        ++s_.step;
+        s_.t = static_cast<double>(s_.step) * dt;
+        const std::int64_t before = nb_.builds();
+        const std::size_t bad = nb_.update(x, y);
+        if (bad != Neighbours::all_finite) fail(bad, "non-finite position (NaN): the integration blew up");
+        if (nb_.builds() != before) check_state();
+        compute_forces<S, Friction, Forcing>(sp);
+        for (std::size_t k = 0; k < n; ++k) {
+            vx[k] += h * ax[k];
+            vy[k] += h * ay[k];
+        }
+        if constexpr (Friction) {
+            double* __restrict w = s_.w.data();
+            const double* __restrict al = s_.alpha.data();
+            for (std::size_t k = 0; k < n; ++k) w[k] += h * al[k];
+        }
+    }
+    stats_.rebuilds = nb_.builds();
+}
+
+template <class S, bool Friction, bool Forcing>
+void Engine::compute_forces(const S& sp) {
+    const std::size_t n = n_;
+    const double* __restrict x = s_.x.data();
+    const double* __restrict y = s_.y.data();
+    const double* __restrict vx = s_.vx.data();  // half-step velocities
+    const double* __restrict vy = s_.vy.data();
+    const double* __restrict px = vpx_.data();   // predicted velocities
+    const double* __restrict py = vpy_.data();
+    double* __restrict fx = s_.ax.data();
+    double* __restrict fy = s_.ay.data();
+    double* __restrict tq = Friction ? s_.alpha.data() : nullptr;
+    const double* __restrict w = Friction ? s_.w.data() : nullptr;
+    const double* __restrict wp = Friction ? wp_.data() : nullptr;
+    const double xi_dt = xi_dt_;
+    const CoulombLaw coulomb_pair{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // ratios; scaled per law
+    double worst = stats_.max_overlap;
+
+    std::fill(fx, fx + n, 0.0);
+    std::fill(fy, fy + n, 0.0);
+    if constexpr (Friction) std::fill(tq, tq + n, 0.0);
+
+    // Disk-disk contacts.
+    const std::uint32_t* __restrict first = nb_.first();
+    const std::uint32_t* __restrict second = nb_.second();
+    double* xi = Friction ? nb_.xi() : nullptr;
+    const std::size_t pairs = nb_.pairs();
+    for (std::size_t p = 0; p < pairs; ++p) {
+        const std::uint32_t i = first[p], j = second[p];
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double reach = sp.radius(i) + sp.radius(j);
+        const double d2 = dx * dx + dy * dy;
+        if (d2 >= reach * reach) {
+            if constexpr (Friction) xi[p] = 0;  // the contact has ended: the spring is released
+            continue;
+        }
+        const double dist = std::sqrt(d2), inv = 1 / dist;
+        const double nx = dx * inv, ny = dy * inv, delta = reach - dist;
+        if (delta >= sp.pair_limit(i, j)) report_overlap(i, j, delta);  // >=: coinciding centres have no normal
+        const NormalLaw law = sp.pair(i, j);
+        double cfx, cfy, ft;
+        if constexpr (Friction) {
+            const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
+            const double ri = sp.radius(i), rj = sp.radius(j);
+            contact<true>(delta, nx, ny, px[j] - px[i], py[j] - py[i], wp[i] * ri + wp[j] * rj, vx[j] - vx[i],
+                          vy[j] - vy[i], w[i] * ri + w[j] * rj, law, cl, xi_dt, &xi[p], cfx, cfy, ft);
+            tq[i] -= ft * ri;
+            tq[j] -= ft * rj;
+        } else {
+            contact<false>(delta, nx, ny, px[j] - px[i], py[j] - py[i], 0, 0, 0, 0, law, coulomb_pair, 0, nullptr,
+                           cfx, cfy, ft);
+        }
+        fx[j] += cfx;
+        fy[j] += cfy;
+        fx[i] -= cfx;
+        fy[i] -= cfy;
+        worst = delta > worst ? delta : worst;
+    }
+
+    // Disk-wall contacts: the disk is "i", the wall "j" with its own velocity.
+    const double yb = bottom(), vb = bottom_velocity();
+    const double side_v = scene_.side_walls_move ? vb : 0;
+    const double width = scene_.width, lid = scene_.lid;
+    const bool has_lid = !std::isnan(lid);
+    const double g = scene_.g;
+    const Grid& grid = scene_.grid;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double r = sp.radius(k);
+        const NormalLaw law = sp.wall(k);
+        const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
+        // One-sided walls: the overlap grows without bound past the wall, so
+        // a deep impact is pushed back however far it went.
+        struct Wall {
+            double delta, nx, ny, wvy;
+            double* xi;
+            std::size_t id;
+        };
+        const Wall walls[4] = {
+            {r - x[k], -1, 0, side_v, Friction ? &s_.xi_left[k] : nullptr, n},
+            {x[k] + r - width, 1, 0, side_v, Friction ? &s_.xi_right[k] : nullptr, n + 1},
+            {r - (y[k] - yb), 0, -1, vb, Friction ? &s_.xi_bottom[k] : nullptr, n + 2},
+            {has_lid ? y[k] + r - (yb + lid) : -1, 0, 1, vb, Friction ? &s_.xi_lid[k] : nullptr, n + 3},
+        };
+        for (const Wall& wl : walls) {
+            if (wl.delta <= 0) {
+                if constexpr (Friction) *wl.xi = 0;
+                continue;
+            }
+            if (wl.delta >= scene_.max_overlap * sp.diameter(k)) report_overlap(k, wl.id, wl.delta);
+            double cfx, cfy, ft;
+            if constexpr (Friction) {
+                contact<true>(wl.delta, wl.nx, wl.ny, -px[k], wl.wvy - py[k], wp[k] * r, -vx[k], wl.wvy - vy[k],
+                              w[k] * r, law, cl, xi_dt, wl.xi, cfx, cfy, ft);
+                tq[k] -= ft * r;
+            } else {
+                contact<false>(wl.delta, wl.nx, wl.ny, -px[k], wl.wvy - py[k], 0, 0, 0, 0, law, cl, 0, nullptr, cfx,
+                               cfy, ft);
+            }
+            fx[k] -= cfx;
+            fy[k] -= cfy;
+            worst = wl.delta > worst ? wl.delta : worst;
+        }
+        if constexpr (Forcing) {
+            long ci, cj;
+            grid.cell(x[k], y[k], yb, ci, cj);
+            if (grid.inside(ci, cj)) {
+                const int c = grid.index(ci, cj);
+                fx[k] += cell_force_[2 * c];
+                fy[k] += cell_force_[2 * c + 1];
+            }
+        }
+        // Forces to accelerations, gravity last.
+        const double im = sp.inv_mass(k);
+        fx[k] *= im;
+        fy[k] = fy[k] * im - g;
+        if constexpr (Friction) tq[k] *= sp.inv_inertia(k);
+    }
+    stats_.max_overlap = worst;
+}
+
+void Engine::frame(float* out, bool velocities) const {
+    const std::size_t f = velocities ? 4 : 2;
+    for (std::size_t k = 0; k < n_; ++k) {
+        out[f * k] = static_cast<float>(s_.x[k]);
+        out[f * k + 1] = static_cast<float>(s_.y[k]);
+        if (velocities) {
+            out[f * k + 2] = static_cast<float>(s_.vx[k]);
+            out[f * k + 3] = static_cast<float>(s_.vy[k]);
+        }
+    }
+}
+
+double Engine::energy() const {
+    double e = 0;
+    for (std::size_t k = 0; k < n_; ++k) {
+        const double m = 1 / inv_mass_[k];
+        e += 0.5 * m * (s_.vx[k] * s_.vx[k] + s_.vy[k] * s_.vy[k]) + m * scene_.g * s_.y[k];
+        if (scene_.friction()) e += 0.5 * s_.w[k] * s_.w[k] / inv_inertia_[k];
+    }
+    const double kt = scene_.kt_over_k;
+    for (std::size_t p = 0; p < nb_.pairs(); ++p) {
+        const std::uint32_t i = nb_.first()[p], j = nb_.second()[p];
+        const double reach = radius_[i] + radius_[j];
+        const double dist = std::hypot(s_.x[j] - s_.x[i], s_.y[j] - s_.y[i]);
+        const double kij = k_[species_[i] * scene_.species.size() + species_[j]];
+        if (dist < reach) e += 0.5 * kij * (reach - dist) * (reach - dist);
+        if (scene_.friction()) e += 0.5 * kt * kij * nb_.xi()[p] * nb_.xi()[p];
+    }
+    const double yb = bottom();
+    for (std::size_t k = 0; k < n_; ++k) {
+        const double r = radius_[k], kw = kw_[species_[k]];
+        const double deltas[4] = {r - s_.x[k], s_.x[k] + r - scene_.width, r - (s_.y[k] - yb),
+                                  std::isnan(scene_.lid) ? -1 : s_.y[k] + r - (yb + scene_.lid)};
+        for (double d : deltas)
+            if (d > 0) e += 0.5 * kw * d * d;
+        if (scene_.friction())
+            for (double xi : {s_.xi_left[k], s_.xi_right[k], s_.xi_bottom[k], s_.xi_lid[k]})
+                e += 0.5 * kt * kw * xi * xi;
+    }
+    return e;
+}
+
+}  // namespace vt

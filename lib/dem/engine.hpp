@@ -1,0 +1,108 @@
+#pragma once
+// The 2D soft-sphere DEM of a vibrated bed (SPEC section 3): one engine for
+// dem and probe. The physics variants (friction or not, one species or
+// several, external forcing or not) are template parameters of the one step
+// loop, chosen once per run() call, so the inner loop carries no branch or
+// look-up for physics the scene does not have.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "dem/neighbours.hpp"
+#include "rng.hpp"
+#include "scene.hpp"
+#include "trajectory.hpp"
+
+namespace vt {
+
+// Positions, velocities and accelerations, one array per component (SoA).
+struct State {
+    std::vector<double> x, y, vx, vy, ax, ay;
+    std::vector<double> w, alpha;  // spin and angular acceleration (friction only)
+    // Tangential displacement of each disk against the left, right, bottom
+    // and lid walls (friction only).
+    std::vector<double> xi_left, xi_right, xi_bottom, xi_lid;
+    std::int64_t step = 0;
+    double t = 0;
+};
+
+struct RunStats {
+    double max_overlap = 0;       // largest overlap seen (length), disk-disk or disk-wall
+    std::int64_t rebuilds = 0;    // neighbour-list rebuilds
+};
+
+namespace detail {
+struct OneSpecies;   // the parameter views of engine.cpp, one per variant
+struct ManySpecies;
+}  // namespace detail
+
+class Engine {
+public:
+    // `forced`: cells with an external force (probe); empty for dem.
+    explicit Engine(const Scene& scene, std::vector<ForceCell> forced = {});
+
+    // Disks on a lattice above the bottom in random order, small random
+    // velocities, t = 0 (SPEC §3). Called by the constructor with the
+    // scene's seed.
+    void initialise(std::uint64_t seed);
+    // Places disk k explicitly (tests, calibration); call prepare() after.
+    void place(std::size_t k, double x, double y, double vx, double vy, double w = 0);
+    // Computes the forces of the current state (after place()).
+    void prepare();
+
+    // Advances `steps` steps. Throws RuntimeFailure naming the step and the
+    // particle on NaN, an overlap beyond scene.max_overlap, or a disk
+    // leaving the vessel.
+    void run(std::int64_t steps);
+
+    double bottom() const;            // y_b(t)
+    double bottom_velocity() const;   // dy_b/dt
+    // Lab-frame x y [vx vy] of every disk as f32, for a trajectory frame.
+    void frame(float* out, bool velocities) const;
+    // Kinetic (translational + rotational) plus elastic energy of the
+    // springs, normal and tangential, walls included (tests with eta = 0).
+    double energy() const;
+    // Checks every disk is finite and inside the vessel; throws otherwise.
+    void check_state() const;
+
+    const State& state() const { return s_; }
+    const Scene& scene() const { return scene_; }
+    const RunStats& stats() const { return stats_; }
+    std::size_t size() const { return n_; }
+    const std::vector<double>& radius() const { return radius_; }
+    std::size_t species_of(std::size_t k) const { return species_[k]; }
+
+private:
+    detail::OneSpecies one_view() const;
+    detail::ManySpecies species_view() const;
+    template <class F>
+    void with_variant(F&& f);
+    template <class S, bool Friction, bool Forcing>
+    void run_impl(const S& sp, std::int64_t steps);
+    template <class S, bool Friction, bool Forcing>
+    void compute_forces(const S& sp);
+    void dispatch_forces();
+    [[noreturn]] void fail(std::size_t k, const std::string& what) const;
+    void report_overlap(std::size_t i, std::size_t j, double delta) const;
+
+    Scene scene_;
+    std::size_t n_;
+    State s_;
+    RunStats stats_;
+    Neighbours nb_;
+    // Per disk: radius, inverse mass, inverse moment of inertia, species.
+    std::vector<double> radius_, inv_mass_, inv_inertia_;
+    std::vector<std::uint8_t> species_;
+    // Per species pair (row-major) and per species against walls.
+    std::vector<double> k_, eta_, kw_, etaw_;
+    double max_radius_ = 0;
+    // External force per cell of the scene grid, as (fx, fy) pairs.
+    std::vector<ForceCell> forced_;
+    std::vector<double> cell_force_;
+    // Scratch: predicted velocities and spins for the dashpots.
+    std::vector<double> vpx_, vpy_, wp_;
+    double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
+    std::uint64_t seed_ = 0;
+};
+
+}  // namespace vt

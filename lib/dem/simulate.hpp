@@ -1,0 +1,38 @@
+#pragma once
+// The part of dem and probe after option parsing: run a scene, emit its
+// trajectory stream, report progress and a summary on stderr. One driver for
+// both tools so that a probe run is the same simulation as a dem run plus
+// its forces.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <boost/program_options/options_description.hpp>
+#include <boost/program_options/variables_map.hpp>
+
+#include "scene.hpp"
+#include "trajectory.hpp"
+
+namespace vt {
+
+// The options dem and probe share (scene overrides, stream format,
+// progress), added to `desc`.
+void add_simulation_options(boost::program_options::options_description& desc);
+
+struct SimulationRequest {
+    std::string scene_path;
+    std::vector<std::string> overrides;  // --set and the shorthand options, in order
+    bool text = false, velocities = false, progress = false;
+};
+SimulationRequest simulation_request(const boost::program_options::variables_map& vm);
+
+// Runs the scene's equilibration (not emitted) and then its duration,
+// writing `frames` = ceil(duration / sample_dt) + 1 frames to `out`.
+// `tool` and `command` go into the provenance lines.
+void simulate(const Scene& scene, const std::vector<ForceCell>& forced, const SimulationRequest& req,
+              std::FILE* out, const std::string& tool, const std::string& command);
+
+// dem --calibrate: the calibration table of every contact type on `out`.
+void write_calibration(const Scene& scene, std::FILE* out, const std::string& tool, const std::string& command);
+
+}  // namespace vt

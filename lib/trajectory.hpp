@@ -1,0 +1,104 @@
+#pragma once
+// The trajectory stream (dem, probe -> cellify), SPEC section 5 and
+// docs/formats.md. A text header of "key value" lines between the magic line
+// "vibrotemp-trajectory 1" and "end_header", then `frames` frames, binary
+// (little-endian f64 t, f64 y_bottom, per particle its fields as f32) or text
+// (one line per frame, the same numbers).
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "header.hpp"
+
+namespace vt {
+
+inline constexpr int trajectory_major = 1;
+
+struct SpeciesInfo {
+    std::string name;
+    long long count = 0;
+    double radius = 0.5;
+    double mass = 1.0;
+};
+
+// A cell with an external force (probe): cell (i,j), 1-based, direction
+// (ex,ey), magnitude f_over_mg * mass * gravity.
+struct ForceCell {
+    int i = 0, j = 0;
+    double ex = 0, ey = 0, f_over_mg = 0;
+};
+std::string format_force_cell(const ForceCell& c);
+ForceCell parse_force_cell(const std::string& value, const std::string& where);
+
+// What a reader knows of a stream: the typed keys it requires, plus the
+// whole header (scene.*, seed, force_cell, provenance) to carry forward.
+struct TrajectoryMeta {
+    Header header;  // every line between the magic line and end_header, in order
+    bool binary = true;
+    long long particles = 0;
+    long long frames = 0;
+    double sample_dt = 0;
+    double mass = 1, gravity = 0;
+    bool velocities = false;        // particle_fields x y vx vy
+    std::vector<SpeciesInfo> species;  // particles are ordered by species
+    std::vector<ForceCell> forced;
+
+    int fields() const { return velocities ? 4 : 2; }
+    // Builds the header lines for the typed fields (format .. particle_fields);
+    // writers then append scene.*, seed, force_cell and provenance.
+    static Header stream_keys(bool binary, long long particles, const std::vector<SpeciesInfo>& species,
+                              double mass, double gravity, double sample_dt, long long frames,
+                              bool velocities);
+};
+
+// One frame: time, bottom height, then particles*fields floats (x y [vx vy]
+// per particle, lab frame).
+struct Frame {
+    double t = 0, y_bottom = 0;
+    std::vector<float> data;
+};
+
+class TrajectoryWriter {
+public:
+    // Writes the header at once: "vibrotemp-trajectory 1", the entries, "end_header".
+    TrajectoryWriter(std::FILE* out, const Header& header, bool binary, long long particles, int fields);
+    void write(double t, double y_bottom, const float* data);
+    long long frames_written() const { return written_; }
+
+private:
+    std::FILE* out_;
+    bool binary_;
+    std::size_t values_;
+    long long written_ = 0;
+    std::vector<char> buf_;
+};
+
+class TrajectoryReader {
+public:
+    // Reads and validates the header. `name` is used in messages. With
+    // allow_truncated, a stream that ends early yields its complete frames
+    // (truncated() tells afterwards); without, it is an InputError.
+    TrajectoryReader(std::FILE* in, std::string name, bool allow_truncated = false);
+    const TrajectoryMeta& meta() const { return meta_; }
+    // Next frame into `f` (its data resized once); false after the last one.
+    bool next(Frame& f);
+    long long frames_read() const { return read_; }
+    bool truncated() const { return truncated_; }
+
+private:
+    bool next_binary(Frame& f);
+    bool next_text(Frame& f);
+    bool end_early(const std::string& detail);  // false, or throws without --allow-truncated
+    std::FILE* in_;
+    std::string name_;
+    bool allow_truncated_;
+    TrajectoryMeta meta_;
+    long long read_ = 0;
+    long header_lines_ = 0;
+    bool truncated_ = false;
+    std::vector<char> raw_;
+    std::string line_;
+};
+
+}  // namespace vt
