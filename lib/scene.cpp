@@ -25,7 +25,7 @@ const std::map<std::string, std::set<std::string>> known_keys = {
     {"contact", {"k", "eta", "e", "tc"}},
     {"species", {"count", "diameter", "mass", "k", "eta", "e", "tc"}},
     {"friction", {"mu", "kt_over_k", "etat_over_eta"}},
-    {"run", {"steps_per_contact", "equilibrate", "duration", "sample_every", "seed", "max_overlap"}},
+    {"run", {"steps_per_contact", "equilibrate", "duration", "sample_every", "seed", "max_overlap", "max_wall_overlap"}},
     {"cells", {"ell", "nx", "ny", "frame", "region"}},
 };
 
@@ -271,7 +271,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     s.seed = static_cast<std::uint64_t>(seed);
     s.max_overlap = raw.number("run.max_overlap", s.max_overlap);
     require(s.max_overlap > 0 && s.max_overlap <= 1, raw, "run.max_overlap",
-            "a fraction of a diameter in (0, 1]: at 1 two centres coincide, or a disk is wholly past a wall");
+            "a fraction of a diameter in (0, 1]: at 1 two equal centres coincide");
+    s.max_wall_overlap = raw.number("run.max_wall_overlap", s.max_wall_overlap);
+    require(s.max_wall_overlap > 0 && s.max_wall_overlap <= 10, raw, "run.max_wall_overlap",
+            "a depth past a wall in diameters, in (0, 10]");
 
     s.grid.ell = raw.number("cells.ell", 1);
     require(s.grid.ell > 0, raw, "cells.ell", "a cell size > 0");
@@ -347,6 +350,7 @@ Header Scene::echo() const {
     put("run.sample_every", std::to_string(sample_every));
     put("run.seed", std::to_string(seed));
     num("run.max_overlap", max_overlap);
+    num("run.max_wall_overlap", max_wall_overlap);
     num("cells.ell", grid.ell);
     put("cells.nx", std::to_string(grid.nx));
     put("cells.ny", std::to_string(grid.ny));

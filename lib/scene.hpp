@@ -47,11 +47,14 @@ struct Scene {
     double equilibrate = 0, duration = 0;
     long long sample_every = 10;
     std::uint64_t seed = 1;
-    // Abort when an overlap reaches this fraction of a diameter. The paper
-    // scenes' soft contacts under their strong drive reach 0.999 (measured,
-    // docs/physics.md), so the default is the physical limit: two centres
-    // coincide, or a disk is wholly past a wall.
+    // Abort when a disk-disk overlap reaches this fraction of the smaller
+    // diameter. The paper scenes' soft contacts under their strong drive
+    // reach 0.9996 (measured, docs/physics.md), so the default is the
+    // physical limit: at 1 two equal centres coincide and the normal is gone.
     double max_overlap = 1.0;
+    // Walls are one-sided: any depth is pushed back, so only a runaway goes
+    // deep. The paper scenes reach 1.02 diameters at the bottom (measured).
+    double max_wall_overlap = 2.0;
     // [cells]
     Grid grid;
     Region region;

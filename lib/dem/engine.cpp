@@ -199,7 +199,8 @@ void Engine::report_overlap(std::size_t i, std::size_t j, double delta) const {
     m << "overlap of " << describe(delta / d) << " diameters";
     if (j < n_) m << " with particle " << j + 1;
     else m << " with the " << (j == n_ ? "left wall" : j == n_ + 1 ? "right wall" : j == n_ + 2 ? "bottom" : "lid");
-    m << ", at or beyond run.max_overlap = " << describe(scene_.max_overlap)
+    m << ", at or beyond run." << (j < n_ ? "max_overlap = " : "max_wall_overlap = ")
+      << describe(j < n_ ? scene_.max_overlap : scene_.max_wall_overlap)
       << " (the contact is too soft for this impact, or the step too large)";
     fail(i, m.str());
 }
@@ -208,15 +209,15 @@ void Engine::check_state() const {
     const double yb = bottom();
     const double escape = escape_height_diameters * 2 * max_radius_;
     for (std::size_t k = 0; k < n_; ++k) {
-        const double x = s_.x[k], h = s_.y[k] - yb, r = radius_[k];
-        if (!std::isfinite(x) || !std::isfinite(s_.y[k]) || !std::isfinite(s_.vx[k]) || !std::isfinite(s_.vy[k]))
+        const double h = s_.y[k] - yb;
+        if (!std::isfinite(s_.x[k]) || !std::isfinite(s_.y[k]) || !std::isfinite(s_.vx[k]) || !std::isfinite(s_.vy[k]))
             fail(k, "non-finite position or velocity (NaN): the integration blew up");
-        if (x + r < 0 || x - r > scene_.width || h + r < 0)
-            fail(k, "left the vessel through a wall or the bottom");
-        if (!std::isnan(scene_.lid) ? h - r > scene_.lid : h > escape)
-            fail(k, std::isnan(scene_.lid) ? "left the vessel: more than " + describe(escape) +
-                                                 " above the bottom (shaking too violent for an open vessel?)"
-                                           : "left the vessel through the lid");
+        // Walls, bottom and lid are one-sided: how deep a disk went is the
+        // overlap check's business (run.max_wall_overlap). Open above, a
+        // disk flying this high has left.
+        if (std::isnan(scene_.lid) && h > escape)
+            fail(k, "left the vessel: more than " + describe(escape) +
+                        " above the bottom (shaking too violent for an open vessel?)");
     }
 }
 
@@ -403,7 +404,7 @@ void Engine::compute_forces(const S& sp) {
                 if constexpr (Friction) *wl.xi = 0;
                 continue;
             }
-            if (wl.delta >= scene_.max_overlap * sp.diameter(k)) report_overlap(k, wl.id, wl.delta);
+            if (wl.delta >= scene_.max_wall_overlap * sp.diameter(k)) report_overlap(k, wl.id, wl.delta);
             double cfx, cfy, ft;
             if constexpr (Friction) {
                 contact<true>(wl.delta, wl.nx, wl.ny, -px[k], wl.wvy - py[k], wp[k] * r, -vx[k], wl.wvy - vy[k],

@@ -1,0 +1,149 @@
+#pragma once
+// The counts table (cellify -> einstein), SPEC section 5 and
+// docs/formats/counts.md: the counting rule, its streaming counter, and the
+// table's reader and writer.
+//
+// For every pair of consecutive frames (n, n+1) and every selected particle
+// whose cell c at frame n is inside the grid: occupancy[c] += 1; with di, dj
+// the change of its (unclamped) cell indices, di = +-1 -> xp/xm, dj = +-1 ->
+// yp/ym, both nonzero -> also diagonal; |di| > 1 or |dj| > 1 -> skipped only.
+// The pair belongs to block floor(n / block_frames) (n and blocks 0-based).
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+#include "header.hpp"
+#include "trajectory.hpp"
+
+namespace vt {
+
+// Transition counts of one cell over one block of frame pairs.
+struct CellCounts {
+    std::uint64_t occupancy = 0, xp = 0, xm = 0, yp = 0, ym = 0, diagonal = 0, skipped = 0;
+};
+
+// A counts table in memory.
+struct Counts {
+    Header header;  // every '#' line after the magic line: source header, counts keys, provenance
+    Grid grid;
+    long long block_frames = 1;
+    int blocks = 0;
+    std::vector<CellCounts> cells;  // blocks * grid.cells(), block-major, then Grid::index
+    std::string source;             // file name, for messages
+
+    const CellCounts& at(int block, int cell) const {
+        return cells[static_cast<std::size_t>(block) * grid.cells() + cell];
+    }
+};
+
+const std::vector<std::string>& counts_columns();
+
+// The grid as one header value "NX NY ELL FRAME" (key "grid"), and back.
+std::string format_grid(const Grid& g);
+Grid parse_grid(const std::string& value, const std::string& where);
+// The grid of a counts, flow or temps header (key "grid"); InputError naming `where`.
+Grid grid_of(const Header& h, const std::string& where);
+
+// Grid overrides given on the command line; unset ones come from the
+// trajectory header's scene.cells.* keys.
+struct GridOptions {
+    std::optional<double> ell;
+    std::optional<int> nx, ny;
+    std::optional<std::string> frame;  // "vessel" or "lab"
+};
+// Refuses (InputError naming `where` and the missing key) a grid that
+// neither the header nor the options define, and nonsensical values.
+Grid resolve_grid(const Header& trajectory_header, const GridOptions& opt, const std::string& where);
+
+// Counts frames as they stream by; no allocation per frame. Cell indices of
+// the previous frame are kept, those of the new one computed into a reused
+// buffer, and each particle-pair adds one to a per-cell histogram of the ten
+// move kinds (9 of (di,dj) in {-1,0,1}^2, plus skipped), folded into the
+// CellCounts columns when a block ends.
+class CellCounter {
+public:
+    // Counts particles [first, first + count) of frames holding `fields`
+    // floats per particle (x y first).
+    CellCounter(const Grid& grid, long long block_frames, std::size_t first, std::size_t count, int fields);
+    void add(const Frame& f);
+    // Closes the last block; the counts are then complete. Call once.
+    std::vector<CellCounts> finish();
+    long long frames() const { return frames_; }
+    int blocks() const { return blocks_; }
+    // Moves that changed cell (including skipped ones) and skipped moves,
+    // over every counted pair: the sampling-interval check.
+    std::uint64_t moves() const { return moves_; }
+    std::uint64_t skipped() const { return skipped_; }
+
+private:
+    // Cell indices of the new frame into ci, cj and the linear index (cells()
+    // for outside) into lin.
+    void locate(const Frame& f, std::int32_t* ci, std::int32_t* cj, std::int32_t* lin) const;
+    void flush_block();
+
+    Grid grid_;
+    long long block_frames_;
+    std::size_t first_, count_;
+    int fields_;
+    long long frames_ = 0;
+    int blocks_ = 0;
+    std::uint64_t moves_ = 0, skipped_ = 0;
+    std::vector<std::int32_t> pi_, pj_, plin_, ci_, cj_, clin_;  // previous / current frame
+    std::vector<std::uint64_t> hist_;  // (cells + 1) x 10; the last cell collects outside starts
+    std::vector<CellCounts> out_;
+};
+
+// floor(q) + 1 for |q| < 2^30, without floating-point comparisons (which
+// keep compilers from vectorising loops under the default trapping-math
+// rules): truncate, then subtract 1 when the exact remainder q - trunc(q) is
+// negative (its sign bit; + 0.0 turns a -0 remainder into +0).
+inline std::int32_t floor_plus_one(double q) {
+    const std::int32_t t = static_cast<std::int32_t>(q);
+    const double rest = (q - static_cast<double>(t)) + 0.0;
+    std::uint64_t bits;
+    std::memcpy(&bits, &rest, sizeof bits);
+    return t - static_cast<std::int32_t>(bits >> 63) + 1;
+}
+
+// The 1-based cell index floor(q) + 1 of q = coordinate / ell, exactly as
+// Grid::cell computes it, for any finite q: clamped to +-2^29 first so that
+// absurd coordinates stay far outside the grid without integer overflow.
+inline std::int32_t cell_coordinate(double q) {
+    constexpr double lim = 536870912.0;  // 2^29
+    return floor_plus_one(std::min(std::max(q, -lim), lim));
+}
+
+struct CountOptions {
+    GridOptions grid;
+    int blocks = 32;             // used when block_frames == 0
+    long long block_frames = 0;  // 0: ceil((frames - 1) / blocks) from the announced frames
+    std::string species;         // empty: every particle
+};
+
+// What cellify reports on stderr besides the table.
+struct CountSummary {
+    long long frames = 0, particle_frames = 0;  // pairs x selected particles
+    std::uint64_t moves = 0, skipped = 0;
+    bool truncated = false;
+    // A warning when skipped moves exceed 1e-4 of the moves, else "".
+    std::string warning() const;
+};
+
+// Reads the whole stream and counts it. The header of the result is the
+// stream's header carried over, then grid, blocks, block_frames,
+// species_filter, frames_read, truncated; the caller adds provenance.
+// `name` names the stream in messages.
+Counts count_trajectory(TrajectoryReader& reader, const std::string& name, const CountOptions& opt,
+                        CountSummary& summary);
+
+void write_counts(std::FILE* out, const Counts& counts);
+// Reads and validates a counts table ("-" = standard input): the grid and
+// block keys, one row per block and cell, nonnegative and consistent counts.
+Counts read_counts(const std::string& path);
+
+}  // namespace vt

@@ -1,0 +1,241 @@
+#include "extrapolate.hpp"
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_fit.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "errors.hpp"
+#include "io.hpp"
+
+namespace vt {
+
+namespace {
+
+const double nan = std::numeric_limits<double>::quiet_NaN();
+
+std::string where_row(const Table& t, std::size_t r) {
+    return t.source + ":" + std::to_string(t.line_of(r));
+}
+
+int cell_index(const Table& t, std::size_t r, std::size_t c) {
+    long long v = t.integer(r, c);
+    if (v < 1 || v > 1000000)
+        throw InputError(where_row(t, r) + ": column " + t.columns[c] +
+                         ": expected a cell index >= 1, found " + std::to_string(v));
+    return static_cast<int>(v);
+}
+
+std::string flag_word(const Table& t, std::size_t r, std::size_t c) {
+    const std::string& s = t.rows[r][c];
+    if (s.empty() || s.find(' ') != std::string::npos)
+        throw InputError(where_row(t, r) + ": column " + t.columns[c] + ": expected a flag word, found '" +
+                         s + "'");
+    return s;
+}
+
+// The same keys einstein compares between counts files (lib/einstein.cpp):
+// the grid, the units, the sampling interval, the species and every scene
+// value except the seed and the duration of the run.
+bool is_physics_key(const std::string& key) {
+    if (key.rfind("scene.", 0) == 0) return key != "scene.run.seed" && key != "scene.run.duration";
+    return key == "grid" || key == "mass" || key == "gravity" || key == "sample_dt" || key == "species" ||
+           key == "species_filter";
+}
+
+}  // namespace
+
+const std::vector<std::string>& temps_columns() {
+    static const std::vector<std::string> c = {"i", "j", "f_over_mg", "f", "Jperp",
+                                               "Jperp_err", "Pperp", "T", "T_err", "flag"};
+    return c;
+}
+
+Table read_temps_file(const std::string& path) { return read_table_file(path, "temps", temps_columns()); }
+
+std::vector<TempsPoint> temps_points(const Table& t) {
+    const std::size_t ci = t.column("i"), cj = t.column("j"), cf = t.column("f"), cT = t.column("T"),
+                      cE = t.column("T_err"), cflag = t.column("flag");
+    std::vector<TempsPoint> out;
+    out.reserve(t.rows.size());
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        TempsPoint p;
+        p.i = cell_index(t, r, ci);
+        p.j = cell_index(t, r, cj);
+        p.f = t.number(r, cf);
+        if (!std::isfinite(p.f))
+            throw InputError(where_row(t, r) + ": column f: expected a finite force, found nan");
+        p.T = t.number(r, cT);
+        p.T_err = t.number(r, cE);
+        p.flag = flag_word(t, r, cflag);
+        out.push_back(std::move(p));
+    }
+    return out;
+}
+
+bool usable(const TempsPoint& p) {
+    return p.flag == "ok" && std::isfinite(p.T) && std::isfinite(p.T_err) && p.T_err > 0;
+}
+
+void require_same_scene(const Header& a, const std::string& a_name, const Header& b,
+                        const std::string& b_name) {
+    std::set<std::string> keys;
+    for (const Header* h : {&a, &b})
+        for (const auto& e : h->entries())
+            if (is_physics_key(e.first)) keys.insert(e.first);
+    for (const auto& key : keys) {
+        const auto va = a.all(key), vb = b.all(key);
+        if (va == vb) continue;
+        auto show = [](const std::vector<std::string>& v) {
+            return v.empty() ? std::string("(no such line)") : "'" + truncate_for_message(join(v, "; ")) + "'";
+        };
+        throw InputError(a_name + " and " + b_name + " describe different scenes or grids: '" + key + "' is " +
+                         show(va) + " in " + a_name + " but " + show(vb) + " in " + b_name);
+    }
+}
+
+TeffRow fit_cell(int i, int j, const std::vector<TempsPoint>& points, const ExtrapOptions& opt) {
+    TeffRow row;
+    row.i = i;
+    row.j = j;
+    std::vector<double> f, T, w;
+    std::set<double> forces;
+    for (const auto& p : points) {
+        if (!usable(p)) continue;
+        f.push_back(p.f);
+        T.push_back(p.T);
+        w.push_back(1.0 / (p.T_err * p.T_err));
+        forces.insert(p.f);
+    }
+    row.n = static_cast<long>(f.size());
+    if (forces.size() < 2) {
+        // A line needs two abscissae; several points at one force do not fix a slope.
+        row.Teff = row.Teff_err = row.slope = row.slope_err = row.chi2_dof = nan;
+        row.flag = "too_few_forces";
+        return row;
+    }
+    double c0, c1, cov00, cov01, cov11, chisq;
+    gsl_fit_wlinear(f.data(), 1, w.data(), 1, T.data(), 1, f.size(), &c0, &c1, &cov00, &cov01, &cov11,
+                    &chisq);
+    // The covariance is the one of the given errors (not rescaled by chi^2/dof):
+    // the T_err are jackknife errors, and chi^2 tests the straight line instead.
+    row.Teff = c0;
+    row.slope = c1;
+    row.Teff_err = std::sqrt(cov00);
+    row.slope_err = std::sqrt(cov11);
+    const long dof = row.n - 2;
+    row.chi2_dof = dof > 0 ? chisq / static_cast<double>(dof) : nan;
+    const double p_value = dof > 0 ? gsl_cdf_chisq_Q(chisq, static_cast<double>(dof)) : 1.0;
+    if (!(row.Teff > 0))
+        row.flag = "nonpositive_teff";
+    else if (row.Teff_err > opt.max_rel_error * row.Teff)
+        row.flag = "large_error";
+    else if (p_value < opt.min_p_value)
+        row.flag = "poor_fit";
+    else
+        row.flag = "ok";
+    return row;
+}
+
+std::vector<TeffRow> extrapolate(const std::vector<TempsPoint>& points, const ExtrapOptions& opt) {
+    std::map<std::pair<int, int>, std::vector<TempsPoint>> by_cell;  // key (j, i): layer by layer
+    for (const auto& p : points) by_cell[{p.j, p.i}].push_back(p);
+    std::vector<TeffRow> out;
+    for (const auto& [cell, pts] : by_cell) {
+        TeffRow row = fit_cell(cell.second, cell.first, pts, opt);
+        if (opt.drop_flagged && row.flag != "ok") continue;
+        out.push_back(std::move(row));
+    }
+    return out;
+}
+
+void validate(const ExtrapOptions& opt) {
+    if (!(opt.max_rel_error > 0) || !std::isfinite(opt.max_rel_error))
+        throw InputError("--max-rel-error must be a finite number > 0, found " + format_double(opt.max_rel_error));
+    if (!(opt.min_p_value >= 0 && opt.min_p_value < 1))
+        throw InputError("--min-p-value must be in [0, 1), found " + format_double(opt.min_p_value));
+}
+
+TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapOptions& opt) {
+    validate(opt);
+    if (paths.empty()) throw InputError("no temps table given (use '-' for standard input)");
+    std::vector<Table> tables;
+    std::vector<TempsPoint> points;
+    bool stdin_used = false;
+    for (const auto& path : paths) {
+        if (path == "-") {
+            if (stdin_used) throw InputError("'-' (standard input) given more than once");
+            stdin_used = true;
+        }
+        tables.push_back(read_temps_file(path));
+        require_same_scene(tables.front().header, tables.front().source, tables.back().header,
+                           tables.back().source);
+        auto p = temps_points(tables.back());
+        points.insert(points.end(), p.begin(), p.end());
+    }
+    TeffTable out;
+    out.header = tables.front().header;
+    out.header.add("extrap.max_rel_error", opt.max_rel_error);
+    out.header.add("extrap.min_p_value", opt.min_p_value);
+    out.header.add("extrap.drop_flagged", opt.drop_flagged ? "1" : "0");
+    out.rows = extrapolate(points, opt);
+    return out;
+}
+
+const std::vector<std::string>& teff_columns() {
+    static const std::vector<std::string> c = {"i",     "j",         "Teff",     "Teff_err", "slope",
+                                               "slope_err", "chi2_dof", "n",     "flag"};
+    return c;
+}
+
+void write_teff(std::FILE* out, const Header& header, const std::vector<TeffRow>& rows) {
+    TableWriter w(out, "teff", 1, header, teff_columns());
+    for (const auto& r : rows) {
+        w.cell(static_cast<long long>(r.i));
+        w.cell(static_cast<long long>(r.j));
+        w.cell(r.Teff);
+        w.cell(r.Teff_err);
+        w.cell(r.slope);
+        w.cell(r.slope_err);
+        w.cell(r.chi2_dof);
+        w.cell(static_cast<long long>(r.n));
+        w.cell(r.flag);
+        w.end_row();
+    }
+}
+
+Table read_teff_file(const std::string& path) { return read_table_file(path, "teff", teff_columns()); }
+
+std::vector<TeffRow> teff_rows(const Table& t) {
+    std::vector<TeffRow> out;
+    out.reserve(t.rows.size());
+    std::set<std::pair<int, int>> seen;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+        TeffRow row;
+        row.i = cell_index(t, r, 0);
+        row.j = cell_index(t, r, 1);
+        row.Teff = t.number(r, 2);
+        row.Teff_err = t.number(r, 3);
+        row.slope = t.number(r, 4);
+        row.slope_err = t.number(r, 5);
+        row.chi2_dof = t.number(r, 6);
+        row.n = static_cast<long>(t.integer(r, 7));
+        row.flag = flag_word(t, r, 8);
+        if (std::isnan(row.Teff) && row.flag == "ok")
+            throw InputError(where_row(t, r) + ": Teff is nan but the flag is 'ok'");
+        if (!std::isnan(row.Teff) && !(row.Teff_err >= 0))
+            throw InputError(where_row(t, r) + ": Teff is a number but Teff_err is '" + t.rows[r][3] +
+                             "' (expected a finite error >= 0)");
+        if (!seen.insert({row.i, row.j}).second)
+            throw InputError(where_row(t, r) + ": cell (" + std::to_string(row.i) + "," +
+                             std::to_string(row.j) + ") appears twice in the teff table");
+        out.push_back(std::move(row));
+    }
+    return out;
+}
+
+}  // namespace vt

@@ -1,0 +1,115 @@
+#pragma once
+// extrap: the zero-force limit of the local temperature. Per cell, the
+// weighted least-squares line T(f) = Teff + slope f through its (f, T +- sigma)
+// points (temps tables, one or several), and the teff table that carries the
+// result to `correct`. Statistics and flags: docs/analysis.md; the table
+// format: docs/formats/teff.md.
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "header.hpp"
+#include "table.hpp"
+
+namespace vt {
+
+// ---- the temps table (einstein's output), as extrap reads it ----
+
+const std::vector<std::string>& temps_columns();
+
+// One temps row: the temperature T +- T_err of cell (i,j) measured with the
+// force f (= f_over_mg m g); `flag` is "ok" or einstein's reason.
+struct TempsPoint {
+    int i = 0, j = 0;
+    double f = 0, T = 0, T_err = 0;
+    std::string flag;
+};
+
+// Reads a temps table ("-" = standard input); refuses another kind or the
+// wrong columns, naming the file.
+Table read_temps_file(const std::string& path);
+// The rows of a temps table, validated (integer cells >= 1, finite f).
+std::vector<TempsPoint> temps_points(const Table& temps);
+
+// A point enters the fit only if its flag is "ok", T is finite and T_err is
+// finite and > 0 (the weight is 1/T_err^2).
+bool usable(const TempsPoint& p);
+
+// ---- tables of one experiment must describe the same scene and grid ----
+
+// Refuses (InputError, naming both sources and the key) when two headers
+// differ in a physics key, as einstein does for counts files: grid, mass,
+// gravity, sample_dt, species, species_filter and every scene.* key except
+// scene.run.seed and scene.run.duration. All lines of a key are compared (in
+// order); a key present in one header only is a difference too.
+void require_same_scene(const Header& a, const std::string& a_name, const Header& b,
+                        const std::string& b_name);
+
+// ---- the fit ----
+
+struct ExtrapOptions {
+    double max_rel_error = 0.5;  // large_error above this |Teff_err / Teff|
+    double min_p_value = 1e-3;   // poor_fit below this chi^2 p-value (0: never)
+    bool drop_flagged = false;   // leave flagged cells out of the output
+};
+
+// One row of the teff table.
+struct TeffRow {
+    int i = 0, j = 0;
+    double Teff = 0, Teff_err = 0, slope = 0, slope_err = 0, chi2_dof = 0;
+    long n = 0;        // points in the fit
+    std::string flag;  // "ok", too_few_forces, nonpositive_teff, large_error, poor_fit
+};
+
+// The weighted fit of one cell through all of `points` that are usable();
+// fewer than two distinct forces gives nan values and too_few_forces.
+TeffRow fit_cell(int i, int j, const std::vector<TempsPoint>& points, const ExtrapOptions& opt);
+
+// fit_cell for every cell that has at least one row in `points`, ordered by
+// (j, i); flagged cells left out if opt.drop_flagged.
+std::vector<TeffRow> extrapolate(const std::vector<TempsPoint>& points, const ExtrapOptions& opt);
+
+// ---- the whole tool ----
+
+struct TeffTable {
+    Header header;  // the first input's header and the options (extrap.*)
+    std::vector<TeffRow> rows;
+};
+
+// Refuses options out of range (InputError).
+void validate(const ExtrapOptions& opt);
+// Reads every temps file ("-" at most once), refuses files of different
+// scenes (naming both and the key), and fits every cell over all files.
+TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapOptions& opt);
+
+// "N cells: a ok, b too_few_forces, ..." for the tools' stderr line.
+template <class Row>
+std::string flag_summary(const std::vector<Row>& rows);
+
+// ---- the teff table ----
+
+const std::vector<std::string>& teff_columns();
+// Writes the header (the caller's, carried from the input plus provenance)
+// and the rows.
+void write_teff(std::FILE* out, const Header& header, const std::vector<TeffRow>& rows);
+// Reads a teff table ("-" = standard input) and validates its rows.
+Table read_teff_file(const std::string& path);
+std::vector<TeffRow> teff_rows(const Table& teff);
+
+template <class Row>
+std::string flag_summary(const std::vector<Row>& rows) {
+    std::vector<std::pair<std::string, long>> counts;  // in order of first appearance
+    for (const auto& r : rows) {
+        auto it = counts.begin();
+        while (it != counts.end() && it->first != r.flag) ++it;
+        if (it == counts.end()) counts.emplace_back(r.flag, 1);
+        else ++it->second;
+    }
+    std::string out = std::to_string(rows.size()) + (rows.size() == 1 ? " cell" : " cells");
+    for (std::size_t k = 0; k < counts.size(); ++k)
+        out += (k ? ", " : ": ") + std::to_string(counts[k].second) + " " + counts[k].first;
+    return out;
+}
+
+}  // namespace vt
