@@ -1,0 +1,104 @@
+#include "probe.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "errors.hpp"
+#include "table.hpp"
+
+namespace vt {
+
+namespace {
+
+const std::vector<std::string> flow_columns = {"i",     "j",      "occupancy", "Jx", "Jx_err",    "Jy",       "Jy_err",
+                                               "Pxout", "Pyout", "ex",        "ey", "Pperp", "Pperp_err", "flag"};
+
+std::string cell_name(int i, int j) { return "(" + std::to_string(i) + "," + std::to_string(j) + ")"; }
+
+}  // namespace
+
+std::vector<std::pair<int, int>> parse_cell_list(const std::string& text) {
+    std::vector<std::pair<int, int>> cells;
+    std::istringstream in(text);
+    std::string item;
+    while (in >> item) {
+        const std::size_t comma = item.find(',');
+        if (comma == std::string::npos)
+            throw InputError("--cells: expected 'i,j i,j ...', found '" + item + "'");
+        const int i = static_cast<int>(parse_int(item.substr(0, comma), "--cells '" + item + "': i"));
+        const int j = static_cast<int>(parse_int(item.substr(comma + 1), "--cells '" + item + "': j"));
+        cells.emplace_back(i, j);
+    }
+    if (cells.empty()) throw InputError("--cells: no cell given (expected 'i,j i,j ...')");
+    return cells;
+}
+
+std::pair<double, double> parse_direction(const std::string& text) {
+    const std::size_t comma = text.find(',');
+    if (comma == std::string::npos) throw InputError("--direction: expected 'ex,ey', found '" + text + "'");
+    const double ex = parse_double(text.substr(0, comma), "--direction ex");
+    const double ey = parse_double(text.substr(comma + 1), "--direction ey");
+    const double norm = std::hypot(ex, ey);
+    if (!(norm > 0) || !std::isfinite(norm)) throw InputError("--direction: the vector must be finite and nonzero");
+    return {ex / norm, ey / norm};
+}
+
+std::vector<ForceCell> forced_cells(const Scene& scene, const ProbeRequest& req) {
+    if (!(req.f_over_mg > 0) || !std::isfinite(req.f_over_mg))
+        throw InputError("--f-over-mg must be > 0 (found " + format_double(req.f_over_mg) + ")");
+    if (req.flow_path.empty() == !req.direction.has_value())
+        throw InputError("give exactly one of --flow FLOW.tsv and --direction ex,ey");
+    const Grid& g = scene.grid;
+    for (std::size_t a = 0; a < req.cells.size(); ++a) {
+        const auto [i, j] = req.cells[a];
+        if (!g.inside(i, j))
+            throw InputError("--cells: " + cell_name(i, j) + " is outside the " + std::to_string(g.nx) + "x" +
+                             std::to_string(g.ny) + " grid of " + scene.source);
+        for (std::size_t b = 0; b < a; ++b) {
+            const auto [i2, j2] = req.cells[b];
+            const int cheb = std::max(std::abs(i - i2), std::abs(j - j2));
+            if (cheb < req.min_spacing)
+                throw InputError("--cells: " + cell_name(i2, j2) + " and " + cell_name(i, j) + " are " +
+                                 std::to_string(cheb) + " cells apart (Chebyshev); forced cells must be at least " +
+                                 std::to_string(req.min_spacing) + " apart (--min-spacing)");
+        }
+    }
+    std::map<std::pair<int, int>, std::pair<double, double>> dirs;
+    if (req.direction) {
+        for (const auto& c : req.cells) dirs[c] = *req.direction;
+    } else {
+        const Table flow = read_table_file(req.flow_path, "flow", flow_columns);
+        const std::size_t ci = flow.column("i"), cj = flow.column("j"), cx = flow.column("ex"),
+                          cy = flow.column("ey"), cf = flow.column("flag");
+        const Header echo = scene.echo();
+        for (const auto& ref : {"scene.cells.ell", "scene.cells.nx", "scene.cells.ny", "scene.cells.frame"}) {
+            const auto theirs = flow.header.find(ref);
+            const std::string ours = echo.get(ref, scene.source);
+            if (theirs && *theirs != ours)
+                throw InputError(req.flow_path + ": its grid (" + ref + " " + *theirs + ") differs from " + scene.source +
+                                 " (" + ours + ")");
+        }
+        for (std::size_t r = 0; r < flow.rows.size(); ++r) {
+            const auto cell = std::make_pair(static_cast<int>(flow.integer(r, ci)), static_cast<int>(flow.integer(r, cj)));
+            bool wanted = false;
+            for (const auto& c : req.cells) wanted |= c == cell;
+            if (!wanted) continue;
+            const double ex = flow.number(r, cx), ey = flow.number(r, cy);
+            if (std::isnan(ex) || std::isnan(ey))
+                throw InputError(req.flow_path + ":" + std::to_string(flow.line_of(r)) + ": cell " +
+                                 cell_name(cell.first, cell.second) + " has no flow direction (flag '" + flow.rows[r][cf] +
+                                 "'); choose another cell or give --direction");
+            dirs[cell] = {ex, ey};
+        }
+        for (const auto& c : req.cells)
+            if (!dirs.count(c))
+                throw InputError(req.flow_path + ": cell " + cell_name(c.first, c.second) + " is not in the flow table");
+    }
+    std::vector<ForceCell> out;
+    for (const auto& c : req.cells) out.push_back({c.first, c.second, dirs[c].first, dirs[c].second, req.f_over_mg});
+    return out;
+}
+
+}  // namespace vt

@@ -1,0 +1,56 @@
+// probe: dem with a small force f e_perp on chosen cells.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "dem/simulate.hpp"
+#include "errors.hpp"
+#include "probe.hpp"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+    return vt::run_tool("probe", [&] {
+        po::options_description desc(
+            "probe: the dem simulation with a force f e_perp (f = f_over_mg m g) on every disk whose centre is in a\n"
+            "forced cell (vessel frame, the scene's grid); e_perp from the baseline flow table or --direction.\n"
+            "Writes the trajectory stream on stdout; its header records every forced cell.\n\n"
+            "Usage: probe [dem options] --flow FLOW.tsv --cells \"i,j i,j ...\" --f-over-mg F SCENE.ini\n"
+            "Example: probe --flow flow.tsv --cells \"4,3 8,3\" --f-over-mg 0.2 --duration 100 "
+            "pipelines/scenes/uniform.ini | cellify > probe.counts\n\n"
+            "Options");
+        desc.add_options()("help,h", "this help")("flow", po::value<std::string>(),
+                                                  "baseline flow table (einstein) giving e_perp of each cell")(
+            "direction", po::value<std::string>(), "explicit direction ex,ey for every forced cell, instead of --flow")(
+            "cells", po::value<std::string>(), "forced cells, \"i,j i,j ...\" (1-based)")(
+            "f-over-mg", po::value<double>(), "force magnitude in units of m g (> 0)")(
+            "min-spacing", po::value<int>()->default_value(3),
+            "smallest Chebyshev distance between forced cells");
+        vt::add_simulation_options(desc);
+        po::positional_options_description pos;
+        pos.add("scene", 1);
+        po::variables_map vm;
+        po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
+        po::notify(vm);
+        if (vm.count("help")) {
+            std::cout << desc;
+            return 0;
+        }
+        if (!vm.count("cells")) throw vt::InputError("--cells is required");
+        if (!vm.count("f-over-mg")) throw vt::InputError("--f-over-mg is required");
+        const vt::SimulationRequest req = vt::simulation_request(vm);
+        const vt::Scene scene = vt::load_scene(req.scene_path, req.overrides);
+        vt::ProbeRequest pr;
+        pr.cells = vt::parse_cell_list(vm["cells"].as<std::string>());
+        pr.f_over_mg = vm["f-over-mg"].as<double>();
+        if (vm.count("flow")) pr.flow_path = vm["flow"].as<std::string>();
+        if (vm.count("direction")) pr.direction = vt::parse_direction(vm["direction"].as<std::string>());
+        pr.min_spacing = vm["min-spacing"].as<int>();
+        const auto forced = vt::forced_cells(scene, pr);
+        static char buffer[1 << 20];
+        std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
+        vt::simulate(scene, forced, req, stdout, "probe", vt::command_line(argc, argv));
+        return 0;
+    });
+}
