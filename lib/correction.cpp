@@ -108,7 +108,8 @@ T0Row correct_cell(const TeffRow& teff, const FlowField& flow, const CorrectOpti
     } else {
         std::array<FlowVector, 8> nb;
         for (std::size_t k = 0; k < 8 && flow_flag.empty(); ++k) {
-            const FlowCell* c = flow.find(teff.i + neighbour_offsets[k].first, teff.j + neighbour_offsets[k].second);
+            const auto [di, dj] = neighbour_offsets[k];
+            const FlowCell* c = flow.find(teff.i + di, teff.j + dj);
             if (!c || !resolved(*c))
                 flow_flag = "neighbour_missing";
             else
@@ -130,7 +131,8 @@ T0Row correct_cell(const TeffRow& teff, const FlowField& flow, const CorrectOpti
         r.flag = flow_flag;
         return r;
     }
-    if (std::fabs(r.denom) <= opt.min_denom_sigmas * r.S_err || std::fabs(r.denom) < CorrectOptions::denom_floor) {
+    const double size = std::fabs(r.denom);
+    if (size <= opt.min_denom_sigmas * r.S_err || size < CorrectOptions::denom_floor) {
         r.flag = "unstable_denominator";
         return r;
     }

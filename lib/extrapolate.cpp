@@ -26,7 +26,7 @@ int cell_index(const Table& t, std::size_t r, std::size_t c) {
     long long v = t.integer(r, c);
     if (v < 1 || v > 1000000)
         throw InputError(where_row(t, r) + ": column " + t.columns[c] +
-                         ": expected a cell index >= 1, found " + std::to_string(v));
+                         ": expected a cell index in 1..1000000, found " + std::to_string(v));
     return static_cast<int>(v);
 }
 
@@ -163,7 +163,8 @@ void validate(const ExtrapOptions& opt) {
 TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapOptions& opt) {
     validate(opt);
     if (paths.empty()) throw InputError("no temps table given (use '-' for standard input)");
-    std::vector<Table> tables;
+    Header first_header;  // every file is compared with the first
+    std::string first_name;
     std::vector<TempsPoint> points;
     bool stdin_used = false;
     for (const auto& path : paths) {
@@ -171,14 +172,17 @@ TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapO
             if (stdin_used) throw InputError("'-' (standard input) given more than once");
             stdin_used = true;
         }
-        tables.push_back(read_temps_file(path));
-        require_same_scene(tables.front().header, tables.front().source, tables.back().header,
-                           tables.back().source);
-        auto p = temps_points(tables.back());
+        Table t = read_temps_file(path);
+        if (first_name.empty()) {
+            first_header = t.header;
+            first_name = t.source;
+        }
+        require_same_scene(first_header, first_name, t.header, t.source);
+        auto p = temps_points(t);
         points.insert(points.end(), p.begin(), p.end());
     }
     TeffTable out;
-    out.header = tables.front().header;
+    out.header = first_header;
     out.header.add("extrap.max_rel_error", opt.max_rel_error);
     out.header.add("extrap.min_p_value", opt.min_p_value);
     out.header.add("extrap.drop_flagged", opt.drop_flagged ? "1" : "0");

@@ -85,19 +85,6 @@ TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapO
 
 // "N cells: a ok, b too_few_forces, ..." for the tools' stderr line.
 template <class Row>
-std::string flag_summary(const std::vector<Row>& rows);
-
-// ---- the teff table ----
-
-const std::vector<std::string>& teff_columns();
-// Writes the header (the caller's, carried from the input plus provenance)
-// and the rows.
-void write_teff(std::FILE* out, const Header& header, const std::vector<TeffRow>& rows);
-// Reads a teff table ("-" = standard input) and validates its rows.
-Table read_teff_file(const std::string& path);
-std::vector<TeffRow> teff_rows(const Table& teff);
-
-template <class Row>
 std::string flag_summary(const std::vector<Row>& rows) {
     std::vector<std::pair<std::string, long>> counts;  // in order of first appearance
     for (const auto& r : rows) {
@@ -111,5 +98,15 @@ std::string flag_summary(const std::vector<Row>& rows) {
         out += (k ? ", " : ": ") + std::to_string(counts[k].second) + " " + counts[k].first;
     return out;
 }
+
+// ---- the teff table ----
+
+const std::vector<std::string>& teff_columns();
+// Writes the header (the caller's, carried from the input plus provenance)
+// and the rows.
+void write_teff(std::FILE* out, const Header& header, const std::vector<TeffRow>& rows);
+// Reads a teff table ("-" = standard input) and validates its rows.
+Table read_teff_file(const std::string& path);
+std::vector<TeffRow> teff_rows(const Table& teff);
 
 }  // namespace vt

@@ -1,0 +1,51 @@
+// extrap: per cell, the weighted straight line T(f) = Teff + slope f through
+// the temps tables' points; Teff is the zero-force temperature.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "cli.hpp"
+#include "extrapolate.hpp"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+    return vt::run_tool("extrap", [&] {
+        vt::ExtrapOptions opt;
+        std::vector<std::string> inputs;
+        po::options_description visible(
+            "Usage: extrap [options] TEMPS...\n"
+            "Fits T(f) = Teff + slope*f per cell (weights 1/T_err^2) over all rows of the\n"
+            "temps tables (one per force or probe group; '-' = standard input) and writes\n"
+            "the teff table on standard output. Rows whose flag is not 'ok' are not fitted.\n"
+            "Example:\n"
+            "  extrap f0.1.temps f0.2.temps f0.4.temps f0.5.temps > uniform.teff\n"
+            "Options");
+        visible.add_options()("help,h", "show this help and exit")(
+            "max-rel-error", po::value(&opt.max_rel_error)->default_value(opt.max_rel_error),
+            "flag large_error when Teff_err/Teff is above this")(
+            "min-p-value", po::value(&opt.min_p_value)->default_value(opt.min_p_value),
+            "flag poor_fit when the chi^2 probability of the line is below this (0: never)")(
+            "drop-flagged", po::bool_switch(&opt.drop_flagged),
+            "leave cells whose flag is not 'ok' out of the output");
+        po::options_description hidden;
+        hidden.add_options()("temps", po::value(&inputs));
+        po::options_description all;
+        all.add(visible).add(hidden);
+        po::positional_options_description positional;
+        positional.add("temps", -1);
+        po::variables_map vm;
+        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
+        if (vm.count("help")) {
+            std::cout << visible << "\n";
+            return 0;
+        }
+        po::notify(vm);
+
+        vt::TeffTable table = vt::extrapolate_files(inputs, opt);
+        table.header.add_provenance("extrap", vt::command_line(argc, argv));
+        vt::write_teff(stdout, table.header, table.rows);
+        std::cerr << "extrap: " << vt::flag_summary(table.rows) << "\n";
+        return 0;
+    });
+}
