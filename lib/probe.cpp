@@ -45,7 +45,8 @@ std::pair<double, double> parse_direction(const std::string& text) {
     return {ex / norm, ey / norm};
 }
 
-std::vector<ForceCell> forced_cells(const Scene& scene, const ProbeRequest& req) {
+ProbePlan forced_cells(const Scene& scene, const ProbeRequest& req) {
+    ProbePlan plan;
     if (!(req.f_over_mg > 0) || !std::isfinite(req.f_over_mg))
         throw InputError("--f-over-mg must be > 0 (found " + format_double(req.f_over_mg) + ")");
     if (req.flow_path.empty() == !req.direction.has_value())
@@ -86,6 +87,12 @@ std::vector<ForceCell> forced_cells(const Scene& scene, const ProbeRequest& req)
             for (const auto& c : req.cells) wanted |= c == cell;
             if (!wanted) continue;
             const double ex = flow.number(r, cx), ey = flow.number(r, cy);
+            if ((std::isnan(ex) || std::isnan(ey)) && req.skip_unresolved) {
+                plan.skipped.add("skipped_cell", std::to_string(cell.first) + " " + std::to_string(cell.second) + " " +
+                                                     flow.rows[r][cf]);
+                dirs[cell] = {std::nan(""), std::nan("")};
+                continue;
+            }
             if (std::isnan(ex) || std::isnan(ey))
                 throw InputError(req.flow_path + ":" + std::to_string(flow.line_of(r)) + ": cell " +
                                  cell_name(cell.first, cell.second) + " has no flow direction (flag '" + flow.rows[r][cf] +
@@ -96,9 +103,9 @@ std::vector<ForceCell> forced_cells(const Scene& scene, const ProbeRequest& req)
             if (!dirs.count(c))
                 throw InputError(req.flow_path + ": cell " + cell_name(c.first, c.second) + " is not in the flow table");
     }
-    std::vector<ForceCell> out;
-    for (const auto& c : req.cells) out.push_back({c.first, c.second, dirs[c].first, dirs[c].second, req.f_over_mg});
-    return out;
+    for (const auto& c : req.cells)
+        if (!std::isnan(dirs[c].first)) plan.forced.push_back({c.first, c.second, dirs[c].first, dirs[c].second, req.f_over_mg});
+    return plan;
 }
 
 }  // namespace vt

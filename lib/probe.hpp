@@ -25,8 +25,16 @@ struct ProbeRequest {
     std::string flow_path;                              // the baseline flow table, or
     std::optional<std::pair<double, double>> direction; // an explicit direction for every cell
     int min_spacing = 3;
+    // Drop cells the flow table gives no direction (flagged), instead of
+    // refusing: campaigns plan their groups before the flow is known.
+    bool skip_unresolved = false;
 };
 
-std::vector<ForceCell> forced_cells(const Scene& scene, const ProbeRequest& req);
+struct ProbePlan {
+    std::vector<ForceCell> forced;
+    Header skipped;  // "skipped_cell i j FLAG" lines for the output header
+};
+
+ProbePlan forced_cells(const Scene& scene, const ProbeRequest& req);
 
 }  // namespace vt

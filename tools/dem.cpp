@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
             "Options");
         desc.add_options()("help,h", "this help")(
             "calibrate", po::bool_switch(),
-            "print k, eta, analytic and measured e and t_c of every contact type as a table, then exit");
+            "print k, eta, analytic and measured e and t_c of every contact type as a table, then exit")(
+            "describe", po::bool_switch(), "print the resolved scene (every scene.* key, derived ones too), then exit");
         vt::add_simulation_options(desc);
         po::positional_options_description pos;
         pos.add("scene", 1);
@@ -33,6 +34,11 @@ int main(int argc, char** argv) {
         const vt::Scene scene = vt::load_scene(req.scene_path, req.overrides);
         static char buffer[1 << 20];
         std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
+        if (vm["describe"].as<bool>()) {
+            const vt::Header echo = scene.echo();
+            for (const auto& [k, v] : echo.entries()) std::printf("%s %s\n", k.c_str(), v.c_str());
+            return 0;
+        }
         if (vm["calibrate"].as<bool>()) vt::write_calibration(scene, stdout, "dem", vt::command_line(argc, argv));
         else vt::simulate(scene, {}, req, stdout, "dem", vt::command_line(argc, argv));
         return 0;

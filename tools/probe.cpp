@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
             "cells", po::value<std::string>(), "forced cells, \"i,j i,j ...\" (1-based)")(
             "f-over-mg", po::value<double>(), "force magnitude in units of m g (> 0)")(
             "min-spacing", po::value<int>()->default_value(3),
-            "smallest Chebyshev distance between forced cells");
+            "smallest Chebyshev distance between forced cells")(
+            "skip-unresolved", po::bool_switch(),
+            "drop cells the flow table gives no direction (recorded as skipped_cell lines) instead of refusing");
         vt::add_simulation_options(desc);
         po::positional_options_description pos;
         pos.add("scene", 1);
@@ -47,10 +49,13 @@ int main(int argc, char** argv) {
         if (vm.count("flow")) pr.flow_path = vm["flow"].as<std::string>();
         if (vm.count("direction")) pr.direction = vt::parse_direction(vm["direction"].as<std::string>());
         pr.min_spacing = vm["min-spacing"].as<int>();
-        const auto forced = vt::forced_cells(scene, pr);
+        pr.skip_unresolved = vm["skip-unresolved"].as<bool>();
+        const vt::ProbePlan plan = vt::forced_cells(scene, pr);
+        for (const auto& [k, v] : plan.skipped.entries())
+            std::fprintf(stderr, "probe: cell %s skipped: no flow direction\n", v.c_str());
         static char buffer[1 << 20];
         std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
-        vt::simulate(scene, forced, req, stdout, "probe", vt::command_line(argc, argv));
+        vt::simulate(scene, plan.forced, req, stdout, "probe", vt::command_line(argc, argv), plan.skipped);
         return 0;
     });
 }

@@ -87,7 +87,7 @@ private:
 }  // namespace
 
 void simulate(const Scene& scene, const std::vector<ForceCell>& forced, const SimulationRequest& req,
-              std::FILE* out, const std::string& tool, const std::string& command) {
+              std::FILE* out, const std::string& tool, const std::string& command, const Header& extra) {
     if (!(scene.duration > 0))
         throw InputError(scene.source + ": no duration to emit: set run.duration in the scene or --duration");
     const double sample_dt = scene.dt * static_cast<double>(scene.sample_every);
@@ -105,6 +105,7 @@ void simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
     h.add("seed", std::to_string(scene.seed));
     h.append(scene.echo());
     for (const auto& fc : forced) h.add("force_cell", format_force_cell(fc));
+    h.append(extra);
     h.add_provenance(tool, command);
     TrajectoryWriter writer(out, h, !req.text, scene.particles(), req.velocities ? 4 : 2);
 

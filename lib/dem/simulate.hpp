@@ -28,9 +28,10 @@ SimulationRequest simulation_request(const boost::program_options::variables_map
 
 // Runs the scene's equilibration (not emitted) and then its duration,
 // writing `frames` = ceil(duration / sample_dt) + 1 frames to `out`.
-// `tool` and `command` go into the provenance lines.
+// `extra` lines go into the header before the provenance lines of `tool`
+// and `command`.
 void simulate(const Scene& scene, const std::vector<ForceCell>& forced, const SimulationRequest& req,
-              std::FILE* out, const std::string& tool, const std::string& command);
+              std::FILE* out, const std::string& tool, const std::string& command, const Header& extra = {});
 
 // dem --calibrate: the calibration table of every contact type on `out`.
 void write_calibration(const Scene& scene, std::FILE* out, const std::string& tool, const std::string& command);

@@ -36,5 +36,10 @@ expect_refusal "nonzero" --direction 0,0 --cells "4,4" --f-over-mg 0.1
 "$BIN/probe" --duration 0.01 --equilibrate 0 --format text --flow "$scratch/flow.tsv" --cells "5,5" --f-over-mg 0.4 \
     "$scene" > "$scratch/ok.traj" 2> "$scratch/err"
 grep -qx 'force_cell 5 5 0 1 0.4' "$scratch/ok.traj" || { echo "FAIL: force_cell line missing"; head -60 "$scratch/ok.traj"; exit 1; }
+# --skip-unresolved drops the flagged cell and says so in the header.
+"$BIN/probe" --duration 0.01 --equilibrate 0 --format text --flow "$scratch/flow.tsv" --cells "5,5 6,9" --f-over-mg 0.4 \
+    --skip-unresolved "$scene" > "$scratch/skip.traj" 2> "$scratch/err"
+grep -qx 'skipped_cell 6 9 flow_unresolved' "$scratch/skip.traj" || { echo "FAIL: skipped_cell line missing"; exit 1; }
+[[ $(grep -c '^force_cell' "$scratch/skip.traj") -eq 1 ]] || { echo "FAIL: expected one force_cell line"; exit 1; }
 "$BIN/probe" --help > /dev/null
 echo "probe refusals: ok"

@@ -60,7 +60,7 @@ TEST_CASE("forced cells are checked against the grid and each other", "[probe]")
     r.direction = vt::parse_direction("3,4");
     CHECK(r.direction->first == Approx(0.6));
     r.cells = vt::parse_cell_list("4,4 7,4");
-    const auto cells = vt::forced_cells(scene, r);
+    const auto cells = vt::forced_cells(scene, r).forced;
     REQUIRE(cells.size() == 2);
     CHECK(cells[1].i == 7);
     CHECK(cells[1].ey == Approx(0.8));
