@@ -21,9 +21,11 @@ done
 
 check() {  # file kind columns allowed-flags
     local file=$1 kind=$2 columns=$3 flags=$4
-    head -1 "$file" | grep -qx "# vibrotemp-$kind 1" || { echo "FAIL: $file: magic line"; exit 1; }
-    grep -v '^#' "$file" | head -1 | tr '\t' ' ' | grep -q "^$columns" || {
-        echo "FAIL: $file: columns '$(grep -v '^#' "$file" | head -1)', expected '$columns'"; exit 1; }
+    # (awk reads the files itself: `grep | head` would die of SIGPIPE under pipefail)
+    [[ $(awk 'NR == 1 { print; exit }' "$file") == "# vibrotemp-$kind 1" ]] || { echo "FAIL: $file: magic line"; exit 1; }
+    local found
+    found=$(awk '!/^#/ { gsub("\t", " "); print; exit }' "$file")
+    [[ $found == "$columns"* ]] || { echo "FAIL: $file: columns '$found', expected '$columns'"; exit 1; }
     grep -q '^# command ' "$file" || { echo "FAIL: $file: no provenance"; exit 1; }
     if grep -v '^#' "$file" | grep -qiw 'inf'; then echo "FAIL: $file has inf"; exit 1; fi
     local rows
