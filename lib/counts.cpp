@@ -96,43 +96,83 @@ static constexpr int bins = 10, bin_stay = 4, bin_skipped = 9;
 CellCounter::CellCounter(const Grid& grid, long long block_frames, std::size_t first, std::size_t count,
                          int fields)
     : grid_(grid), block_frames_(block_frames), first_(first), count_(count), fields_(fields),
-      pi_(count), pj_(count), plin_(count), ci_(count), cj_(count), clin_(count),
+      ci_(count), cj_(count), cell_(count), slot_(count),
       hist_(static_cast<std::size_t>(grid.cells() + 1) * bins, 0) {
     if (block_frames < 1) throw InputError("block_frames must be >= 1");
     if (fields != 2 && fields != 4) throw std::logic_error("CellCounter: 2 or 4 fields per particle expected");
+    int exponent;
+    const double mantissa = std::frexp(grid.ell, &exponent);
+    reciprocal_ = mantissa == 0.5 && exponent > -500 && exponent < 500;  // 1/ell neither over- nor underflows
 }
 
+// The particle loops are also compiled for AVX2, picked at load time where
+// the CPU has it (the baseline x86-64 build has SSE2 only): about 1.4x faster.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define VT_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VT_VECTOR_CLONES
+#endif
+
+namespace {
+
+// The state a frame updates, per particle: cell indices and linear cell
+// (cells() when outside) of the previous frame, and the histogram slot of
+// the pair that ends at this frame.
+struct Particles {
+    std::int32_t* __restrict ci;
+    std::int32_t* __restrict cj;
+    std::int32_t* __restrict cell;
+    std::uint32_t* __restrict slot;
+};
+
 // The loop over particles, with the stride a compile-time constant and no
-// aliasing so that the compiler vectorises it. `Clamp` selects
-// cell_coordinate for frames that hold absurdly large coordinates.
-template <int Stride, bool Clamp>
-static void locate_particles(const float* __restrict p, std::size_t count, double ell, double y0, std::int32_t nx,
-                             std::int32_t ny, std::int32_t* __restrict ci, std::int32_t* __restrict cj,
-                             std::int32_t* __restrict lin) {
+// aliasing so that the compiler vectorises it; only the histogram increments
+// (a scatter) are left to a scalar loop. `Clamp` selects cell_coordinate for
+// frames that hold absurdly large coordinates; `Reciprocal` multiplies by
+// 1/ell, which is exact, and so equal to Grid's division, only when ell is a
+// power of two (as the paper's ell = 1).
+template <int Stride, bool Clamp, bool Reciprocal>
+VT_VECTOR_CLONES void locate_particles(const float* __restrict p, std::size_t count, double ell, double y0,
+                                       std::int32_t nx, std::int32_t ny, Particles s) {
     const std::int32_t outside = nx * ny;
-    // Same arithmetic as Grid::cell (h = y - y_bottom in double, then / ell),
-    // so that cellify and probe agree on every boundary.
+    const double inv = 1 / ell;
     for (std::size_t k = 0; k < count; ++k) {
-        const double x = p[k * Stride], y = p[k * Stride + 1];
-        const double qx = x / ell, qy = (y - y0) / ell;
+        // Same arithmetic as Grid::cell (h = y - y_bottom in double, then
+        // / ell), so that cellify and probe agree on every boundary.
+        const double x = p[k * Stride], h = p[k * Stride + 1] - y0;
+        const double qx = Reciprocal ? x * inv : x / ell, qy = Reciprocal ? h * inv : h / ell;
         const std::int32_t i = Clamp ? cell_coordinate(qx) : floor_plus_one(qx);
         const std::int32_t j = Clamp ? cell_coordinate(qy) : floor_plus_one(qy);
-        ci[k] = i;
-        cj[k] = j;
+        // Differences of clamped indices stay within int32; unsigned a, b <= 2
+        // tests -1 <= d <= 1 in one comparison each.
+        const std::uint32_t a = static_cast<std::uint32_t>(i - s.ci[k] + 1);
+        const std::uint32_t b = static_cast<std::uint32_t>(j - s.cj[k] + 1);
+        const std::uint32_t bin = (a <= 2) & (b <= 2) ? a * 3 + b : bin_skipped;
+        s.slot[k] = static_cast<std::uint32_t>(s.cell[k]) * bins + bin;
         const bool in = (static_cast<std::uint32_t>(i - 1) < static_cast<std::uint32_t>(nx)) &
                         (static_cast<std::uint32_t>(j - 1) < static_cast<std::uint32_t>(ny));
-        lin[k] = in ? (i - 1) + nx * (j - 1) : outside;
+        s.ci[k] = i;
+        s.cj[k] = j;
+        s.cell[k] = in ? (i - 1) + nx * (j - 1) : outside;
     }
+}
+
+using LocateFn = void (*)(const float*, std::size_t, double, double, std::int32_t, std::int32_t, Particles);
+
+template <int Stride>
+LocateFn pick_locate(bool clamp, bool reciprocal) {
+    if (clamp) return reciprocal ? locate_particles<Stride, true, true> : locate_particles<Stride, true, false>;
+    return reciprocal ? locate_particles<Stride, false, true> : locate_particles<Stride, false, false>;
 }
 
 // The largest |v| of n floats, from their bit patterns (integer operations
 // vectorise where floating-point comparisons would not).
-static float max_magnitude(const float* p, std::size_t n) {
-    std::uint32_t m = 0;
+VT_VECTOR_CLONES float max_magnitude(const float* p, std::size_t n) {
+    std::int32_t m = 0;  // signed: the masked patterns are >= 0, and signed compares are cheaper
     for (std::size_t k = 0; k < n; ++k) {
-        std::uint32_t b;
+        std::int32_t b;
         std::memcpy(&b, p + k, sizeof b);
-        b &= 0x7fffffffu;
+        b &= 0x7fffffff;
         m = b > m ? b : m;
     }
     float r;
@@ -140,48 +180,25 @@ static float max_magnitude(const float* p, std::size_t n) {
     return r;
 }
 
-void CellCounter::locate(const Frame& f, std::int32_t* ci, std::int32_t* cj, std::int32_t* lin) const {
+}  // namespace
+
+void CellCounter::add(const Frame& f) {
     const float* p = f.data.data() + first_ * fields_;
     const double y0 = grid_.vessel_frame ? f.y_bottom : 0.0;
     // Every |q| stays below (max |v| + |y0|) / ell (up to rounding): far
-    // below 2^30 in any real stream, so the clamp is needed only rarely.
+    // below 2^29 in any real stream, so the clamp is needed only rarely.
     const bool clamp = !((max_magnitude(p, count_ * fields_) + std::fabs(y0)) / grid_.ell < 1e8);
-    const double ell = grid_.ell;
-    const int nx = grid_.nx, ny = grid_.ny;
-    if (fields_ == 2) {
-        if (clamp) locate_particles<2, true>(p, count_, ell, y0, nx, ny, ci, cj, lin);
-        else locate_particles<2, false>(p, count_, ell, y0, nx, ny, ci, cj, lin);
-    } else {
-        if (clamp) locate_particles<4, true>(p, count_, ell, y0, nx, ny, ci, cj, lin);
-        else locate_particles<4, false>(p, count_, ell, y0, nx, ny, ci, cj, lin);
-    }
-}
+    const LocateFn locate = fields_ == 2 ? pick_locate<2>(clamp, reciprocal_) : pick_locate<4>(clamp, reciprocal_);
+    locate(p, count_, grid_.ell, y0, grid_.nx, grid_.ny, {ci_.data(), cj_.data(), cell_.data(), slot_.data()});
+    if (frames_++ == 0) return;  // no pair yet: the slots are meaningless
 
-void CellCounter::add(const Frame& f) {
-    if (frames_ == 0) {
-        locate(f, pi_.data(), pj_.data(), plin_.data());
-        frames_ = 1;
-        return;
-    }
-    const long long pair = frames_ - 1;
+    const long long pair = frames_ - 2;
     if (pair % block_frames_ == 0) {
         if (blocks_ > 0) flush_block();
         ++blocks_;
     }
-    locate(f, ci_.data(), cj_.data(), clin_.data());
     std::uint64_t* hist = hist_.data();
-    for (std::size_t k = 0; k < count_; ++k) {
-        // Differences of clamped indices stay within int32; unsigned
-        // a, b <= 2 tests -1 <= d <= 1 in one comparison each.
-        const std::uint32_t a = static_cast<std::uint32_t>(ci_[k] - pi_[k] + 1);
-        const std::uint32_t b = static_cast<std::uint32_t>(cj_[k] - pj_[k] + 1);
-        const std::uint32_t bin = (a <= 2 && b <= 2) ? a * 3 + b : bin_skipped;
-        ++hist[static_cast<std::size_t>(plin_[k]) * bins + bin];
-    }
-    std::swap(pi_, ci_);
-    std::swap(pj_, cj_);
-    std::swap(plin_, clin_);
-    ++frames_;
+    for (std::size_t k = 0; k < count_; ++k) ++hist[slot_[k]];
 }
 
 void CellCounter::flush_block() {

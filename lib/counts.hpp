@@ -60,11 +60,12 @@ struct GridOptions {
 // neither the header nor the options define, and nonsensical values.
 Grid resolve_grid(const Header& trajectory_header, const GridOptions& opt, const std::string& where);
 
-// Counts frames as they stream by; no allocation per frame. Cell indices of
-// the previous frame are kept, those of the new one computed into a reused
-// buffer, and each particle-pair adds one to a per-cell histogram of the ten
-// move kinds (9 of (di,dj) in {-1,0,1}^2, plus skipped), folded into the
-// CellCounts columns when a block ends.
+// Counts frames as they stream by; no allocation per frame. Per particle,
+// the cell of the previous frame is kept; one vectorised pass over a new
+// frame computes the new cells and each pair's histogram slot (cell x the ten
+// move kinds: 9 of (di,dj) in {-1,0,1}^2, plus skipped), a second pass adds
+// one to each slot, and the histogram is folded into the CellCounts columns
+// when a block ends.
 class CellCounter {
 public:
     // Counts particles [first, first + count) of frames holding `fields`
@@ -81,19 +82,20 @@ public:
     std::uint64_t skipped() const { return skipped_; }
 
 private:
-    // Cell indices of the new frame into ci, cj and the linear index (cells()
-    // for outside) into lin.
-    void locate(const Frame& f, std::int32_t* ci, std::int32_t* cj, std::int32_t* lin) const;
     void flush_block();
 
     Grid grid_;
     long long block_frames_;
     std::size_t first_, count_;
     int fields_;
+    bool reciprocal_;  // ell is a power of two: x * (1/ell) == x / ell exactly
     long long frames_ = 0;
     int blocks_ = 0;
     std::uint64_t moves_ = 0, skipped_ = 0;
-    std::vector<std::int32_t> pi_, pj_, plin_, ci_, cj_, clin_;  // previous / current frame
+    // Per particle: the cell indices and linear cell of the last frame, and
+    // the histogram slot (cell * 10 + move kind) of the last pair.
+    std::vector<std::int32_t> ci_, cj_, cell_;
+    std::vector<std::uint32_t> slot_;
     std::vector<std::uint64_t> hist_;  // (cells + 1) x 10; the last cell collects outside starts
     std::vector<CellCounts> out_;
 };

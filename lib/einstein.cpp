@@ -78,11 +78,14 @@ static bool resolved(const Estimate& e) {
 
 std::vector<FlowRecord> compute_flow(const std::vector<Counts>& base) {
     if (base.empty()) throw InputError("no baseline counts file given");
-    for (const auto& f : base)
-        if (f.header.has("force_cell"))
-            throw InputError(f.source + ": has force_cell lines (a probe run); the flow needs baseline runs "
-                                        "(f = 0); give probe files after --base BASELINE");
     require_same_experiment(base.front(), base);
+    // The flow of forced runs is allowed (a probe run's flow far from its
+    // forced cells is a check), but never mixed with other forcings.
+    for (const auto& f : base)
+        if (f.header.all("force_cell") != base.front().header.all("force_cell"))
+            throw InputError(base.front().source + " and " + f.source +
+                             " differ in 'force_cell' (a baseline and a probe run, or probes of other forces): "
+                             "their flows cannot be combined");
     const Grid& g = base.front().grid;
     const double ell = g.ell;
     const auto files = pointers(base);
@@ -156,7 +159,8 @@ std::map<ForceKey, std::vector<const Counts*>> forced_cells(const std::vector<Co
                 throw InputError(p.source + ": force_cell " + line + " is outside the " + std::to_string(g.nx) +
                                  " x " + std::to_string(g.ny) + " grid");
             if (std::fabs(std::hypot(fc.ex, fc.ey) - 1) > 1e-6)
-                throw InputError(p.source + ": force_cell " + line + ": the direction (ex, ey) is not a unit vector");
+                throw InputError(p.source + ": force_cell " + line +
+                                 ": the direction (ex, ey) is not a unit vector");
             if (fc.f_over_mg < 0)
                 throw InputError(p.source + ": force_cell " + line +
                                  ": f_over_mg < 0 (give the opposite direction instead)");
@@ -303,8 +307,8 @@ static std::pair<int, int> cell_of_row(const Table& t, std::size_t r, const Grid
 }
 
 const FlowRecord* FlowTable::find(int i, int j) const {
-    if (!grid.inside(i, j) || index_.empty()) return nullptr;
-    const int k = index_[grid.index(i, j)];
+    if (!grid.inside(i, j) || position.empty()) return nullptr;
+    const int k = position[grid.index(i, j)];
     return k < 0 ? nullptr : &cells[k];
 }
 
@@ -314,11 +318,11 @@ FlowTable read_flow_table(const std::string& path) {
     ft.header = t.header;
     ft.source = t.source;
     ft.grid = grid_of(t.header, t.source);
-    ft.index_.assign(ft.grid.cells(), -1);
+    ft.position.assign(ft.grid.cells(), -1);
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
         FlowRecord rec;
         std::tie(rec.i, rec.j) = cell_of_row(t, r, ft.grid);
-        int& slot = ft.index_[ft.grid.index(rec.i, rec.j)];
+        int& slot = ft.position[ft.grid.index(rec.i, rec.j)];
         if (slot >= 0)
             throw InputError(t.source + ":" + std::to_string(t.line_of(r)) + ": cell (" + std::to_string(rec.i) +
                              "," + std::to_string(rec.j) + ") given twice");

@@ -50,8 +50,9 @@ struct TempsRecord {
 void require_same_experiment(const Counts& a, const Counts& b);
 
 // The flow of every cell (j outer, i inner) from baseline counts files,
-// their blocks kept separate. Refuses files with force_cell lines (probe
-// runs) and files that require_same_experiment refuses.
+// their blocks kept separate. Refuses files that require_same_experiment
+// refuses and files that differ in their force_cell lines (a baseline with a
+// probe run); probe runs of one forcing give the flow of the forced runs.
 std::vector<FlowRecord> compute_flow(const std::vector<Counts>& base);
 
 // One row per forced cell and force: every force_cell line 'i j ex ey
@@ -83,7 +84,7 @@ struct FlowTable {
     // The row of cell (i, j), or nullptr when the table has none.
     const FlowRecord* find(int i, int j) const;
 
-    std::vector<int> index_;  // grid.index -> position in cells, -1 if absent
+    std::vector<int> position;  // grid.index -> position in cells, -1 if absent (read_flow_table fills it)
 };
 // Reads and validates a flow table ("-" = standard input): the columns, the
 // grid, cells inside it and each at most once.
