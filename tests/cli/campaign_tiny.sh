@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# A whole campaign through Makefile.pipeline at the tiny preset:
+# 1. every table, figure and the report exist, the tables have the SPEC's columns;
+# 2. make -j2 and make -j1 of the same seeds give identical tables;
+# 3. a campaign killed in the middle and run again finishes without redoing
+#    finished runs, without a corrupt file, and with the same tables.
+set -euo pipefail
+BIN=$1 SRC=$2
+scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+build=$(cd "$BIN/.." && pwd)
+mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES="0.2 0.5" SEED=5)
+tables=(flow.tsv temps.tsv teff.tsv t0.tsv)
+
+campaign() {  # OUT, then make flags
+    local out=$1; shift
+    "${mk[@]}" OUT="$out" plan > /dev/null
+    "${mk[@]}" OUT="$out" "$@" "$out/report.md" > /dev/null
+}
+strip() { grep -v -e '^# command ' -e '^# program ' -e '_file ' "$1"; }  # paths and command lines differ
+
+campaign "$scratch/a" -j2
+for t in "${tables[@]}"; do [[ -s $scratch/a/$t ]] || { echo "FAIL: no $t"; exit 1; }; done
+awk '!/^#/ { print; exit }' "$scratch/a/flow.tsv" | tr '\t' ' ' |
+    grep -qx 'i j occupancy Jx Jx_err Jy Jy_err Pxout Pyout ex ey Pperp Pperp_err flag' || { echo "FAIL: flow columns"; exit 1; }
+awk '!/^#/ { print; exit }' "$scratch/a/temps.tsv" | tr '\t' ' ' |
+    grep -qx 'i j f_over_mg f Jperp Jperp_err Pperp T T_err flag' || { echo "FAIL: temps columns"; exit 1; }
+awk '!/^#/ { print; exit }' "$scratch/a/teff.tsv" | tr '\t' ' ' |
+    grep -qx 'i j Teff Teff_err slope slope_err chi2_dof n flag' || { echo "FAIL: teff columns"; exit 1; }
+awk '!/^#/ { print; exit }' "$scratch/a/t0.tsv" | tr '\t' ' ' |
+    grep -q '^i j Teff Teff_err S denom T0 T0_err flag' || { echo "FAIL: t0 columns"; exit 1; }
+for fig in flow tf teff t0; do
+    f=$scratch/a/fig/$fig.png
+    [[ $(head -c 8 "$f" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || { echo "FAIL: $fig.png is not a PNG"; exit 1; }
+done
+grep -q 'T0' "$scratch/a/report.md" || { echo "FAIL: report has no T0"; exit 1; }
+if grep -qiw inf "$scratch/a"/*.tsv; then echo "FAIL: inf in a table"; exit 1; fi
+echo "campaign -j2: tables, figures and report present"
+
+campaign "$scratch/b" -j1
+for t in "${tables[@]}"; do
+    cmp -s <(strip "$scratch/a/$t") <(strip "$scratch/b/$t") || { echo "FAIL: -j1 and -j2 differ in $t"; diff <(strip "$scratch/a/$t") <(strip "$scratch/b/$t") | head; exit 1; }
+done
+echo "campaign -j1 = -j2"
+
+# Kill once the baseline and a few probe runs are done, then finish.
+"${mk[@]}" OUT="$scratch/c" plan > /dev/null
+setsid "${mk[@]}" OUT="$scratch/c" -j1 "$scratch/c/report.md" > /dev/null 2>&1 &  # its own process group
+pid=$!
+for _ in $(seq 600); do
+    [[ $(ls "$scratch/c/probe/"*.counts 2>/dev/null | wc -l) -ge 3 ]] && break
+    sleep 0.1
+done
+kill -TERM -- -"$pid"
+wait "$pid" 2>/dev/null || true
+done_before=$(ls "$scratch/c/probe/"*.counts | wc -l)
+[[ $done_before -ge 3 && ! -e $scratch/c/report.md ]] || { echo "FAIL: the kill did not land mid-campaign ($done_before runs done)"; exit 1; }
+stamp=$(stat -c '%n %Y %i' "$scratch/c/base/"*.counts "$scratch/c/probe/"*.counts)
+campaign "$scratch/c" -j2
+[[ $(stat -c '%n %Y %i' $(echo "$stamp" | awk '{ print $1 }')) == "$stamp" ]] || { echo "FAIL: finished runs were redone"; exit 1; }
+[[ -z $(find "$scratch/c" -name '*.tmp') ]] || { echo "FAIL: a .tmp file was left"; exit 1; }
+for t in "${tables[@]}"; do
+    cmp -s <(strip "$scratch/a/$t") <(strip "$scratch/c/$t") || { echo "FAIL: the resumed campaign differs in $t"; exit 1; }
+done
+echo "campaign killed after $done_before probe runs and resumed: same tables, nothing redone"
