@@ -387,37 +387,34 @@ void Engine::compute_forces(const S& sp) {
         const NormalLaw law = sp.wall(k);
         const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
         // One-sided walls: the overlap grows without bound past the wall, so
-        // a deep impact is pushed back however far it went.
-        struct Wall {
-            double delta, nx, ny, wvy;
-            double* xi;
-            std::size_t id;
-        };
-        const Wall walls[4] = {
-            {r - x[k], -1, 0, side_v, Friction ? &s_.xi_left[k] : nullptr, n},
-            {x[k] + r - width, 1, 0, side_v, Friction ? &s_.xi_right[k] : nullptr, n + 1},
-            {r - (y[k] - yb), 0, -1, vb, Friction ? &s_.xi_bottom[k] : nullptr, n + 2},
-            {has_lid ? y[k] + r - (yb + lid) : -1, 0, 1, vb, Friction ? &s_.xi_lid[k] : nullptr, n + 3},
-        };
-        for (const Wall& wl : walls) {
-            if (wl.delta <= 0) {
-                if constexpr (Friction) *wl.xi = 0;
-                continue;
-            }
-            if (wl.delta >= scene_.max_wall_overlap * sp.diameter(k)) report_overlap(k, wl.id, wl.delta);
+        // a deep impact is pushed back however far it went. `id` names the
+        // wall in an overlap message (n + 0..3: left, right, bottom, lid).
+        auto wall = [&](double delta, double nx, double ny, double wvy, double* xi, std::size_t id) {
+            if (delta >= scene_.max_wall_overlap * sp.diameter(k)) report_overlap(k, id, delta);
             double cfx, cfy, ft;
             if constexpr (Friction) {
-                contact<true>(wl.delta, wl.nx, wl.ny, -px[k], wl.wvy - py[k], wp[k] * r, -vx[k], wl.wvy - vy[k],
-                              w[k] * r, law, cl, xi_dt, wl.xi, cfx, cfy, ft);
+                contact<true>(delta, nx, ny, -px[k], wvy - py[k], wp[k] * r, -vx[k], wvy - vy[k], w[k] * r, law, cl,
+                              xi_dt, xi, cfx, cfy, ft);
                 tq[k] -= ft * r;
             } else {
-                contact<false>(wl.delta, wl.nx, wl.ny, -px[k], wl.wvy - py[k], 0, 0, 0, 0, law, cl, 0, nullptr, cfx,
-                               cfy, ft);
+                contact<false>(delta, nx, ny, -px[k], wvy - py[k], 0, 0, 0, 0, law, cl, 0, nullptr, cfx, cfy, ft);
             }
             fx[k] -= cfx;
             fy[k] -= cfy;
-            worst = wl.delta > worst ? wl.delta : worst;
-        }
+            worst = delta > worst ? delta : worst;
+        };
+        // Most disks touch no wall: four comparisons, and the tangential
+        // springs of walls not touched are released.
+        const double d_left = r - x[k], d_right = x[k] + r - width, d_bottom = r - (y[k] - yb);
+        const double d_lid = has_lid ? y[k] + r - (yb + lid) : -1;
+        if (d_left > 0) wall(d_left, -1, 0, side_v, Friction ? &s_.xi_left[k] : nullptr, n);
+        else if constexpr (Friction) s_.xi_left[k] = 0;
+        if (d_right > 0) wall(d_right, 1, 0, side_v, Friction ? &s_.xi_right[k] : nullptr, n + 1);
+        else if constexpr (Friction) s_.xi_right[k] = 0;
+        if (d_bottom > 0) wall(d_bottom, 0, -1, vb, Friction ? &s_.xi_bottom[k] : nullptr, n + 2);
+        else if constexpr (Friction) s_.xi_bottom[k] = 0;
+        if (d_lid > 0) wall(d_lid, 0, 1, vb, Friction ? &s_.xi_lid[k] : nullptr, n + 3);
+        else if constexpr (Friction) s_.xi_lid[k] = 0;
         if constexpr (Forcing) {
             long ci, cj;
             grid.cell(x[k], y[k], yb, ci, cj);

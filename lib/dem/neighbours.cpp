@@ -35,13 +35,15 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
 }
 
 std::size_t Neighbours::update(const double* x, const double* y) {
-    double worst = 0;
+    // Counts the disks that moved more than skin/2; `!(a <= b)` so that a
+    // NaN position counts too and forces the build that reports it. (A
+    // running std::max would drop the NaN: max(worst, NaN) is worst.)
+    std::size_t moved = 0;
     for (std::size_t k = 0; k < n_; ++k) {
         const double dx = x[k] - x0_[k], dy = y[k] - y0_[k];
-        worst = std::max(worst, dx * dx + dy * dy);
+        moved += !(dx * dx + dy * dy <= half_skin2_);
     }
-    // `!(a <= b)` so that a NaN position forces the build that reports it.
-    if (!(worst <= half_skin2_) || builds_ == 0) return build(x, y);
+    if (moved > 0 || builds_ == 0) return build(x, y);
     return all_finite;
 }
 
