@@ -9,6 +9,11 @@
 #include "errors.hpp"
 
 int main(int argc, char** argv) {
+    if (argc > 1 && std::string(argv[1]).rfind("-", 0) == 0) {
+        std::printf("usage: bench-dem [SCENE.ini [STEPS]]  (default pipelines/scenes/uniform.ini 2000000)\n"
+                    "Steps/s of dem on the scene, frictionless and with friction, stream to /dev/null.\n");
+        return 0;
+    }
     const std::string scene_path = argc > 1 ? argv[1] : "pipelines/scenes/uniform.ini";
     const long long steps = argc > 2 ? std::stoll(argv[2]) : 2'000'000;
     std::FILE* null = std::fopen("/dev/null", "wb");

@@ -8,7 +8,9 @@
 // first-order effect of either sign); the bed samples those phases
 // uniformly, so the figure that matters is the mean over phases, which is
 // second order in dt. Both are reported: the mean over `phases` evenly
-// spread impact phases, and the largest deviation of a single phase.
+// spread impact phases, and the largest deviation of a single phase, which
+// is bounded by about e * eta dt / m_eff (two switches of gamma dt each;
+// measured 0.95-0.98 of that bound, tests/unit/test_collision.cpp).
 #include <string>
 #include <vector>
 
@@ -32,6 +34,6 @@ std::pair<double, double> head_on_collision(const Scene& scene, std::size_t a, l
 
 // Every contact type of the scene: each species pair and each species
 // against a wall.
-std::vector<ContactCalibration> calibrate_scene(const Scene& scene, int phases = 16);
+std::vector<ContactCalibration> calibrate_scene(const Scene& scene, int phases);
 
 }  // namespace vt

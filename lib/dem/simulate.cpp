@@ -137,12 +137,15 @@ void simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
 
 void write_calibration(const Scene& scene, std::FILE* out, const std::string& tool, const std::string& command) {
     Header h = scene.echo();
-    h.add("phases", "16");
+    // 1024 phases: the worst phase sits in a narrow window where the exit
+    // wraps round a step, which coarse sampling misses.
+    constexpr int phases = 1024;
+    h.add("phases", std::to_string(phases));
     h.add_provenance(tool, command);
     TableWriter t(out, "calibration", 1, h,
                   {"contact", "m_eff", "k", "eta", "e", "tc", "e_measured", "e_worst_dev", "tc_measured",
                    "tc_worst_dev", "dt", "steps_per_tc"});
-    for (const auto& c : calibrate_scene(scene, 16)) {
+    for (const auto& c : calibrate_scene(scene, phases)) {
         t.cell(c.name);
         t.cell(c.m_eff);
         t.cell(c.analytic.k);

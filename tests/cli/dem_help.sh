@@ -1,0 +1,24 @@
+#!/bin/bash
+# Every tool (tools/NAME.cpp -> bin/NAME, tests/gen/NAME.cpp -> bin/gen-NAME)
+# that is built answers --help with exit 0 and a usage text on stdout.
+set -euo pipefail
+BIN=$1 SRC=$2
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+[ -x "$BIN/dem" ] || fail "no $BIN/dem"
+checked=0
+for src in "$SRC"/tools/*.cpp "$SRC"/tests/gen/*.cpp; do
+    [ -e "$src" ] || continue
+    name=$(basename "$src" .cpp)
+    case $src in */tests/gen/*) name=gen-$name ;; esac
+    [ -x "$BIN/$name" ] || continue
+    rc=0
+    "$BIN/$name" --help >"$scratch/out" 2>"$scratch/err" </dev/null || rc=$?
+    [ "$rc" -eq 0 ] || fail "$name --help exited $rc: $(cat "$scratch/err")"
+    [ -s "$scratch/out" ] || fail "$name --help printed nothing on stdout"
+    grep -qi 'usage\|example' "$scratch/out" || fail "$name --help shows no usage or example"
+    checked=$((checked + 1))
+done
+echo "ok: $checked tools"

@@ -1,0 +1,207 @@
+// The Verlet neighbour list: no contact is ever missed.
+// 1. The engine, through its forces: at every step of dense, violent runs
+//    the accelerations equal those of a brute-force O(N^2) evaluation of
+//    SPEC §3's normal law over every pair and wall. A pair in contact that
+//    were missing from the list would lack its force.
+// 2. Neighbours itself, driven by random motion: every pair closer than the
+//    cutoff is listed, after every update, whether or not it rebuilt; the
+//    tangential history of a pair survives a rebuild.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "dem/engine.hpp"
+#include "dem/neighbours.hpp"
+#include "rng.hpp"
+#include "support/dem_scene.hpp"
+
+namespace {
+
+// Brute-force accelerations of the frictionless engine state after a step:
+// positions x, y; dashpots on the predicted velocity p = v_half + a_old dt/2,
+// with v_half = v - a_new dt/2. `scale` receives, per disk, the sum of the
+// magnitudes of the terms, for the round-off tolerance.
+void brute_force(const vt::Engine& e, const std::vector<double>& ax_old, const std::vector<double>& ay_old,
+                 std::vector<double>& ax, std::vector<double>& ay, std::vector<double>& scale) {
+    const vt::State& s = e.state();
+    const vt::Scene& sc = e.scene();
+    const std::size_t n = e.size();
+    const double h = sc.dt / 2;
+    std::vector<double> px(n), py(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        px[k] = s.vx[k] - h * s.ax[k] + h * ax_old[k];
+        py[k] = s.vy[k] - h * s.ay[k] + h * ay_old[k];
+    }
+    std::vector<double> fx(n, 0), fy(n, 0);
+    scale.assign(n, 0);
+    auto add = [&](std::size_t k, double f, double nx, double ny) {  // force f (-n) on disk k
+        fx[k] -= f * nx;
+        fy[k] -= f * ny;
+        scale[k] += std::fabs(f);
+    };
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) {
+            const double dx = s.x[j] - s.x[i], dy = s.y[j] - s.y[i];
+            const double reach = e.radius()[i] + e.radius()[j];
+            if (dx * dx + dy * dy >= reach * reach) continue;
+            const double d = std::sqrt(dx * dx + dy * dy);
+            const vt::ContactLaw law = sc.pair_law(e.species_of(i), e.species_of(j));
+            const double nx = dx / d, ny = dy / d;
+            const double f = law.k * (reach - d) - law.eta * ((px[j] - px[i]) * nx + (py[j] - py[i]) * ny);
+            add(i, f, nx, ny);    // on i: -f n
+            add(j, -f, nx, ny);   // on j: +f n
+        }
+    const double yb = e.bottom(), vb = e.bottom_velocity();
+    for (std::size_t k = 0; k < n; ++k) {
+        const double r = e.radius()[k];
+        const vt::ContactLaw law = sc.wall_law(e.species_of(k));
+        // (overlap, outward normal from the disk to the wall, wall's normal velocity)
+        const double walls[3][4] = {{r - s.x[k], -1, 0, 0}, {s.x[k] + r - sc.width, 1, 0, 0}, {r - (s.y[k] - yb), 0, -1, -vb}};
+        for (const auto& w : walls) {
+            if (w[0] <= 0) continue;
+            const double vn = w[3] - (px[k] * w[1] + py[k] * w[2]);
+            add(k, law.k * w[0] - law.eta * vn, w[1], w[2]);
+        }
+        const double m = sc.species[e.species_of(k)].mass;
+        ax[k] = fx[k] / m;
+        ay[k] = fy[k] / m - sc.g;
+        scale[k] /= m;
+    }
+}
+
+// Runs `steps` steps one at a time, comparing the engine's accelerations
+// with the brute-force ones after each; returns the largest relative
+// deviation.
+double worst_force_deviation(vt::Engine& e, std::int64_t steps) {
+    const vt::State& s = e.state();
+    std::vector<double> ax_old, ay_old, ax(e.size()), ay(e.size()), scale;
+    double worst = 0;
+    for (std::int64_t step = 0; step < steps; ++step) {
+        ax_old = s.ax;
+        ay_old = s.ay;
+        e.run(1);
+        brute_force(e, ax_old, ay_old, ax, ay, scale);
+        for (std::size_t k = 0; k < e.size(); ++k) {
+            const double dev = std::hypot(ax[k] - s.ax[k], ay[k] - s.ay[k]) / (scale[k] + e.scene().g);
+            worst = std::max(worst, dev);
+        }
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("neighbours: the engine's forces match brute force at every step of violent runs", "[dem][neighbours]") {
+    // The uniform scene frictionless: 100 disks falling from their lattice
+    // onto a plate shaken at Gamma = 1.61, then at Gamma = 6; and the
+    // segregated scene (two species, per-pair laws). Round-off: the
+    // reconstruction of the predicted velocity and the summation order,
+    // ~1e-15 of the largest term.
+    const double omega6 = std::sqrt(6 * 98 / 4.11);
+    struct Case {
+        const char* scene;
+        std::vector<std::string> overrides;
+    };
+    for (const Case& c : {Case{"uniform", {"friction.mu=0"}},
+                          Case{"uniform", {"friction.mu=0", "drive.omega=" + std::to_string(omega6)}},
+                          Case{"segregated", {"friction.mu=0"}}}) {
+        vt::Engine e(vt_test::paper_scene(c.scene, c.overrides));
+        const double worst = worst_force_deviation(e, 12000);
+        INFO(c.scene << " " << c.overrides.back() << ": largest relative deviation " << worst << ", "
+                     << e.stats().rebuilds << " rebuilds, largest overlap " << e.stats().max_overlap);
+        CHECK(worst < 1e-12);
+        CHECK(e.stats().rebuilds > 100);     // the list was rebuilt many times
+        CHECK(e.stats().max_overlap > 0.3);  // violent: deep contacts
+    }
+}
+
+TEST_CASE("neighbours: every pair within the cutoff is listed after every update", "[dem][neighbours]") {
+    // Disks in a vessel of width W moving at random, some beyond the walls
+    // (a deep wall overlap) and some in jumps larger than the skin; the list
+    // must hold every pair closer than the cutoff (2 r_max) at all times.
+    for (const double width : {1.2, 11.0, 40.0}) {
+        const std::size_t n = 120;
+        const double cutoff = 1.0, skin = 0.3;
+        vt::Rng rng(static_cast<std::uint64_t>(width * 10));
+        std::vector<double> x(n), y(n);
+        const double height = static_cast<double>(n) * 0.8 / width;  // dense: ~1 disk per 0.8 area
+        for (std::size_t k = 0; k < n; ++k) {
+            x[k] = -0.4 + (width + 0.8) * rng.uniform();
+            y[k] = height * rng.uniform();
+        }
+        vt::Neighbours nb;
+        nb.configure(n, cutoff, skin, width, false);
+        REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+        std::int64_t missing = 0, malformed = 0, checks = 0;
+        std::vector<int> listed;  // listed[i n + j]: times the pair (i, j) is in the list
+        for (int step = 0; step < 2000; ++step) {
+            for (std::size_t k = 0; k < n; ++k) {
+                const double jump = rng.uniform() < 0.001 ? 1.0 : 0.02;  // now and then a big one
+                x[k] += jump * (rng.uniform() - 0.5);
+                y[k] += jump * (rng.uniform() - 0.5);
+            }
+            REQUIRE(nb.update(x.data(), y.data()) == vt::Neighbours::all_finite);
+            listed.assign(n * n, 0);
+            for (std::size_t p = 0; p < nb.pairs(); ++p) {
+                const std::uint32_t i = nb.first()[p], j = nb.second()[p];
+                malformed += !(i < j && j < n) || listed[i * n + j]++ != 0;  // ordered, no duplicates
+            }
+            for (std::uint32_t i = 0; i < n; ++i)
+                for (std::uint32_t j = i + 1; j < n; ++j)
+                    if (std::hypot(x[j] - x[i], y[j] - y[i]) < cutoff) {
+                        ++checks;
+                        missing += listed[i * n + j] == 0;
+                    }
+        }
+        INFO("width " << width << ": " << checks << " contacts checked, " << nb.builds() << " builds");
+        CHECK(checks > 10000);
+        CHECK(missing == 0);
+        CHECK(malformed == 0);
+        CHECK(nb.builds() < 2000);  // it does not rebuild at every step
+    }
+}
+
+TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") {
+    std::vector<double> x = {1, 2, 3}, y = {1, 1, 1};
+    vt::Neighbours nb;
+    nb.configure(3, 1, 0.3, 10, false);
+    REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+    y[1] = std::nan("");
+    CHECK(nb.update(x.data(), y.data()) == 1);
+}
+
+TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[dem][neighbours]") {
+    // A row of disks in contact; give each pair a history, move every disk
+    // by more than half the skin so that the list is rebuilt (in another
+    // order, with pairs added and lost), and find each surviving pair's xi.
+    const std::size_t n = 8;
+    std::vector<double> x(n), y(n, 2);
+    for (std::size_t k = 0; k < n; ++k) x[k] = 0.5 + 0.95 * static_cast<double>(k);
+    vt::Neighbours nb;
+    nb.configure(n, 1, 0.3, 10, true);
+    REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+    // Only touching pairs (neighbours in the row) carry a history.
+    for (std::size_t p = 0; p < nb.pairs(); ++p)
+        nb.xi()[p] = nb.second()[p] == nb.first()[p] + 1 ? 0.001 * (nb.first()[p] + 1) : 0;
+    // Shift the row up and pull the last disk away from the others.
+    for (std::size_t k = 0; k < n; ++k) y[k] += 0.2;
+    x[n - 1] += 2;
+    const std::int64_t before = nb.builds();
+    REQUIRE(nb.update(x.data(), y.data()) == vt::Neighbours::all_finite);
+    REQUIRE(nb.builds() == before + 1);
+    std::size_t found = 0;
+    for (std::size_t p = 0; p < nb.pairs(); ++p) {
+        const std::uint32_t i = nb.first()[p], j = nb.second()[p];
+        INFO("pair " << i << " " << j);
+        CHECK(j != n - 1);  // the pulled disk is out of reach of everyone
+        if (j == i + 1) {
+            CHECK(nb.xi()[p] == 0.001 * (i + 1));
+            ++found;
+        } else {
+            CHECK(nb.xi()[p] == 0);
+        }
+    }
+    CHECK(found == n - 2);
+}
