@@ -377,7 +377,7 @@ section_flow() {
         print ""
         if (!isnumber(mc) || !isnumber(me)) { print "The flow of the region cannot be characterised (no resolved cells)."; print ""; exit }
         d = mc - me; de = sqrt(ec * ec + ee * ee)
-        z = de > 0 ? d / de : 0  # not inside printf: mawk reads a '>' there as a redirection
+        z = de > 0 ? d / de : 0  # outside printf: mawk reads a > there as a redirection
         printf "Centre minus edges: %s (%.1f σ). ", pm(d, de), z
         up_c = mc > 2 * ec; down_c = mc < -2 * ec; up_e = me > 2 * ee; down_e = me < -2 * ee
         if (up_c && down_e)
