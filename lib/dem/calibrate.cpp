@@ -54,8 +54,12 @@ std::pair<double, double> head_on_collision(const Scene& scene, std::size_t a, l
     auto overlap = [&] { return b >= 0 ? ri + rj - (st.x[1] - st.x[0]) : ri - st.x[0]; };
     auto approach = [&] { return b >= 0 ? st.vx[1] - st.vx[0] : st.vx[0]; };
     const double v_before = approach();
-    const double tau = time_scale(s.pair_law(lo, hi).k, s.pair_law(lo, hi).eta, 1);  // only bounds the loop
-    const std::int64_t max_steps = static_cast<std::int64_t>(200 * std::max(tau, 1.0) / dt) + 1000;
+    // A rebound takes one time scale; an overdamped contact has relaxed to
+    // rest (e = 0) long before a hundred of them.
+    const double m_eff = b >= 0 ? s.species[lo].mass * s.species[hi].mass / (s.species[lo].mass + s.species[hi].mass)
+                                : s.species[a].mass;
+    const ContactLaw law = b >= 0 ? s.pair_law(lo, hi) : s.wall_law(a);
+    const std::int64_t max_steps = static_cast<std::int64_t>(100 * time_scale(law.k, law.eta, m_eff) / dt) + 1000;
     double t_in = std::numeric_limits<double>::quiet_NaN(), t_out = t_in;
     double prev = overlap();
     for (std::int64_t step = 0; step < max_steps; ++step) {
