@@ -4,6 +4,8 @@
 #include <limits>
 
 #include "errors.hpp"
+#include "experiment.hpp"
+#include "table_rows.hpp"
 
 namespace vt {
 
@@ -12,56 +14,14 @@ namespace {
 const double nan = std::numeric_limits<double>::quiet_NaN();
 const double one_plus_sqrt2 = 1.0 + std::sqrt(2.0);
 
-std::string cell_name(int i, int j) { return "(" + std::to_string(i) + "," + std::to_string(j) + ")"; }
-
-std::string where_row(const Table& t, std::size_t r) {
-    return t.source + ":" + std::to_string(t.line_of(r));
-}
+FlowVector flow_vector(const FlowRecord& c) { return {c.Jx, c.Jy, c.Jx_err, c.Jy_err}; }
 
 }  // namespace
 
-const std::vector<std::string>& flow_columns() {
-    static const std::vector<std::string> c = {"i",     "j",     "occupancy", "Jx",        "Jx_err",
-                                               "Jy",    "Jy_err", "Pxout",    "Pyout",     "ex",
-                                               "ey",    "Pperp", "Pperp_err", "flag"};
-    return c;
+bool resolved(const FlowRecord& c) {
+    return c.flag == "ok" && std::isfinite(c.Jx) && std::isfinite(c.Jy) && std::isfinite(c.Jx_err) &&
+           std::isfinite(c.Jy_err) && (c.Jx != 0 || c.Jy != 0) && std::isfinite(c.ex) && std::isfinite(c.ey);
 }
-
-bool resolved(const FlowCell& c) {
-    const FlowVector& J = c.J;
-    return c.flag == "ok" && std::isfinite(J.Jx) && std::isfinite(J.Jy) && std::isfinite(J.Jx_err) &&
-           std::isfinite(J.Jy_err) && (J.Jx != 0 || J.Jy != 0) && std::isfinite(c.ex) && std::isfinite(c.ey);
-}
-
-FlowField::FlowField(const Table& t) : source_(t.source) {
-    const std::size_t ci = t.column("i"), cj = t.column("j"), cjx = t.column("Jx"),
-                      cjxe = t.column("Jx_err"), cjy = t.column("Jy"), cjye = t.column("Jy_err"),
-                      cex = t.column("ex"), cey = t.column("ey"), cflag = t.column("flag");
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        FlowCell c;
-        c.i = static_cast<int>(t.integer(r, ci));
-        c.j = static_cast<int>(t.integer(r, cj));
-        c.J.Jx = t.number(r, cjx);
-        c.J.Jx_err = t.number(r, cjxe);
-        c.J.Jy = t.number(r, cjy);
-        c.J.Jy_err = t.number(r, cjye);
-        c.ex = t.number(r, cex);
-        c.ey = t.number(r, cey);
-        c.flag = t.rows[r][cflag];
-        if (c.flag.empty() || c.flag.find(' ') != std::string::npos)
-            throw InputError(where_row(t, r) + ": column flag: expected a flag word, found '" + c.flag + "'");
-        if (!cells_.emplace(std::make_pair(c.i, c.j), c).second)
-            throw InputError(where_row(t, r) + ": cell " + cell_name(c.i, c.j) +
-                             " appears twice in the flow table");
-    }
-}
-
-const FlowCell* FlowField::find(int i, int j) const {
-    auto it = cells_.find({i, j});
-    return it == cells_.end() ? nullptr : &it->second;
-}
-
-Table read_flow_file(const std::string& path) { return read_table_file(path, "flow", flow_columns()); }
 
 const std::array<std::pair<int, int>, 8> neighbour_offsets = {
     {{-1, -1}, {0, -1}, {1, -1}, {-1, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}}};
@@ -92,14 +52,14 @@ NeighbourSum neighbour_sum(const FlowVector& centre, double ex, double ey,
     return {0.0 - dot_sum, std::sqrt(var)};
 }
 
-T0Row correct_cell(const TeffRow& teff, const FlowField& flow, const CorrectOptions& opt) {
+T0Row correct_cell(const TeffRow& teff, const FlowTable& flow, const CorrectOptions& opt) {
     T0Row r;
     r.i = teff.i;
     r.j = teff.j;
     r.Teff = teff.Teff;
     r.Teff_err = teff.Teff_err;
     r.S = r.denom = r.T0 = r.T0_err = r.S_err = nan;
-    const FlowCell* centre = flow.find(teff.i, teff.j);
+    const FlowRecord* centre = flow.find(teff.i, teff.j);
     if (!centre) throw std::logic_error("correct_cell: centre cell not in the flow table");
 
     std::string flow_flag;  // why S cannot be computed, empty if it can
@@ -109,14 +69,14 @@ T0Row correct_cell(const TeffRow& teff, const FlowField& flow, const CorrectOpti
         std::array<FlowVector, 8> nb;
         for (std::size_t k = 0; k < 8 && flow_flag.empty(); ++k) {
             const auto [di, dj] = neighbour_offsets[k];
-            const FlowCell* c = flow.find(teff.i + di, teff.j + dj);
+            const FlowRecord* c = flow.find(teff.i + di, teff.j + dj);
             if (!c || !resolved(*c))
                 flow_flag = "neighbour_missing";
             else
-                nb[k] = c->J;
+                nb[k] = flow_vector(*c);
         }
         if (flow_flag.empty()) {
-            NeighbourSum ns = neighbour_sum(centre->J, centre->ex, centre->ey, nb);
+            NeighbourSum ns = neighbour_sum(flow_vector(*centre), centre->ex, centre->ey, nb);
             r.S = ns.S;
             r.S_err = ns.S_err;
             r.denom = 1.0 + ns.S;
@@ -213,16 +173,15 @@ T0Summary summarise(const std::vector<T0Row>& rows) {
     return s;
 }
 
-std::vector<T0Row> correct_table(const Table& teff, const Table& flow_table, const CorrectOptions& opt) {
-    require_same_scene(teff.header, teff.source, flow_table.header, flow_table.source);
-    const FlowField flow(flow_table);
+std::vector<T0Row> correct_table(const Table& teff, const FlowTable& flow, const CorrectOptions& opt) {
+    require_same_experiment(teff.header, teff.source, flow.header, flow.source);
     const std::vector<TeffRow> cells = teff_rows(teff);
     std::vector<T0Row> out;
     out.reserve(cells.size());
     for (std::size_t r = 0; r < cells.size(); ++r) {
         if (!flow.find(cells[r].i, cells[r].j))
             throw InputError(where_row(teff, r) + ": cell " + cell_name(cells[r].i, cells[r].j) +
-                             " is not in the flow table " + flow_table.source +
+                             " is not in the flow table " + flow.source +
                              " (was the teff table measured on this flow?)");
         out.push_back(correct_cell(cells[r], flow, opt));
     }
@@ -240,7 +199,7 @@ T0Table correct_files(const std::string& teff_path, const std::string& flow_path
     if (teff_path == "-" && flow_path == "-")
         throw InputError("the teff and the flow table cannot both be standard input");
     const Table teff = read_teff_file(teff_path);
-    const Table flow = read_flow_file(flow_path);
+    const FlowTable flow = read_flow_table(flow_path);
     T0Table out;
     out.rows = correct_table(teff, flow, opt);
     out.summary = summarise(out.rows);

@@ -7,49 +7,26 @@
 // Statistics and flags: docs/analysis.md; format: docs/formats/t0.md.
 #include <array>
 #include <cstdio>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "extrapolate.hpp"
+#include "flow_table.hpp"
 #include "header.hpp"
 #include "table.hpp"
 
 namespace vt {
 
-// ---- the flow table (einstein's output on the baseline), as correct reads it ----
-
-const std::vector<std::string>& flow_columns();
+// ---- the flow vectors (from the flow table, flow_table.hpp) ----
 
 struct FlowVector {
     double Jx = 0, Jy = 0, Jx_err = 0, Jy_err = 0;
 };
 
-struct FlowCell {
-    int i = 0, j = 0;
-    FlowVector J;
-    double ex = 0, ey = 0;  // e_perp as einstein wrote it
-    std::string flag;
-};
-
 // A cell's flow can be used (as a centre or a neighbour) if its flag is "ok",
 // J, its errors and e_perp are finite and J != 0 (a direction exists).
-bool resolved(const FlowCell& c);
-
-class FlowField {
-public:
-    // Validates the rows; refuses a cell given twice.
-    explicit FlowField(const Table& flow);
-    const FlowCell* find(int i, int j) const;  // nullptr: not in the table
-    const std::string& source() const { return source_; }
-
-private:
-    std::map<std::pair<int, int>, FlowCell> cells_;
-    std::string source_;
-};
-
-Table read_flow_file(const std::string& path);
+bool resolved(const FlowRecord& c);
 
 // ---- the correction of one cell ----
 
@@ -84,7 +61,7 @@ struct T0Row {
 // order of precedence: the teff flag when Teff is nan; the centre's flow flag
 // (flow_unresolved if "ok" but unusable); neighbour_missing;
 // unstable_denominator; negative_denominator; the teff flag otherwise.
-T0Row correct_cell(const TeffRow& teff, const FlowField& flow, const CorrectOptions& opt);
+T0Row correct_cell(const TeffRow& teff, const FlowTable& flow, const CorrectOptions& opt);
 
 // ---- the summary over the cells used (flag ok) ----
 
@@ -105,9 +82,10 @@ T0Summary summarise(const std::vector<T0Row>& rows);
 
 // ---- the whole tool and the t0 table ----
 
-// Every teff row corrected; refuses (InputError naming both files) a scene or
-// grid mismatch and a teff cell absent from the flow table.
-std::vector<T0Row> correct_table(const Table& teff, const Table& flow, const CorrectOptions& opt);
+// Every teff row corrected; refuses (InputError naming both files) tables of
+// different experiments (require_same_experiment) and a teff cell absent
+// from the flow table.
+std::vector<T0Row> correct_table(const Table& teff, const FlowTable& flow, const CorrectOptions& opt);
 
 struct T0Table {
     Header header;  // the teff table's header and the options (correct.*)
@@ -116,7 +94,8 @@ struct T0Table {
 };
 
 void validate(const CorrectOptions& opt);
-// Reads both tables ("-" allowed for one of them) and corrects every cell.
+// Reads both tables ("-" allowed for one of them; the flow table with
+// read_flow_table) and corrects every cell.
 T0Table correct_files(const std::string& teff_path, const std::string& flow_path, const CorrectOptions& opt);
 // One line for stderr: cells used, mean T0 +- error, the two CVs.
 std::string describe(const T0Summary& s);

@@ -1,52 +1,23 @@
 #include "einstein.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
 
 #include "errors.hpp"
-#include "io.hpp"
+#include "experiment.hpp"
 #include "stats.hpp"
-#include "table.hpp"
 #include "trajectory.hpp"
 
 namespace vt {
 
 static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-// ---------------------------------------------------------------- compatibility
-
-// Keys replicas of one scene legitimately differ in (besides every key that
-// is not physics: frames, blocks, force_cell, provenance, ...).
-static bool may_differ(const std::string& key) {
-    return key == "scene.run.seed" || key == "scene.run.duration";
-}
-
-static bool is_physics_key(const std::string& key) {
-    if (key.rfind("scene.", 0) == 0) return !may_differ(key);
-    return key == "grid" || key == "mass" || key == "gravity" || key == "sample_dt" || key == "species" ||
-           key == "species_filter";
-}
-
-void require_same_experiment(const Counts& a, const Counts& b) {
-    std::set<std::string> keys;
-    for (const Header* h : {&a.header, &b.header})
-        for (const auto& e : h->entries())
-            if (is_physics_key(e.first)) keys.insert(e.first);
-    for (const auto& key : keys) {
-        const auto va = a.header.all(key), vb = b.header.all(key);
-        if (va == vb) continue;
-        auto show = [](const std::vector<std::string>& v) {
-            return v.empty() ? std::string("(no such line)") : "'" + truncate_for_message(join(v, "; ")) + "'";
-        };
-        throw InputError(a.source + " and " + b.source + " differ in '" + key + "': " + show(va) + " vs " +
-                         show(vb) + " (not runs of the same scene and grid)");
-    }
-}
-
+// Every file against the first (the rule: experiment.hpp).
 static void require_same_experiment(const Counts& first, const std::vector<Counts>& files) {
-    for (const auto& f : files) require_same_experiment(first, f);
+    for (const auto& f : files) require_same_experiment(first.header, first.source, f.header, f.source);
 }
 
 // ---------------------------------------------------------------- per-cell sums
@@ -255,103 +226,6 @@ Header einstein_header(const std::vector<Counts>& base, const std::vector<Counts
                 if (seen.insert(line).second) h.add("force_cell", line);
     }
     return h;
-}
-
-// ---------------------------------------------------------------- tables
-
-const std::vector<std::string>& flow_table_columns() {
-    static const std::vector<std::string> c = {"i",     "j",     "occupancy", "Jx",   "Jx_err",
-                                               "Jy",    "Jy_err", "Pxout",    "Pyout", "ex",
-                                               "ey",    "Pperp",  "Pperp_err", "flag"};
-    return c;
-}
-
-const std::vector<std::string>& temps_table_columns() {
-    static const std::vector<std::string> c = {"i",         "j",     "f_over_mg", "f", "Jperp",
-                                               "Jperp_err", "Pperp", "T",         "T_err", "flag"};
-    return c;
-}
-
-void write_flow_table(std::FILE* out, const Header& header, const std::vector<FlowRecord>& rows) {
-    TableWriter w(out, "flow", 1, header, flow_table_columns());
-    for (const auto& r : rows) {
-        w.cell(static_cast<long long>(r.i));
-        w.cell(static_cast<long long>(r.j));
-        w.cell(r.occupancy);
-        for (double v : {r.Jx, r.Jx_err, r.Jy, r.Jy_err, r.Pxout, r.Pyout, r.ex, r.ey, r.Pperp, r.Pperp_err})
-            w.cell(v);
-        w.cell(r.flag);
-        w.end_row();
-    }
-}
-
-void write_temps_table(std::FILE* out, const Header& header, const std::vector<TempsRecord>& rows) {
-    TableWriter w(out, "temps", 1, header, temps_table_columns());
-    for (const auto& r : rows) {
-        w.cell(static_cast<long long>(r.i));
-        w.cell(static_cast<long long>(r.j));
-        for (double v : {r.f_over_mg, r.f, r.Jperp, r.Jperp_err, r.Pperp, r.T, r.T_err}) w.cell(v);
-        w.cell(r.flag);
-        w.end_row();
-    }
-}
-
-// The (i, j) of row r, checked against the grid.
-static std::pair<int, int> cell_of_row(const Table& t, std::size_t r, const Grid& g) {
-    const long long i = t.integer(r, 0), j = t.integer(r, 1);
-    if (!g.inside(i, j))
-        throw InputError(t.source + ":" + std::to_string(t.line_of(r)) + ": cell (" + std::to_string(i) + "," +
-                         std::to_string(j) + ") outside the " + std::to_string(g.nx) + " x " +
-                         std::to_string(g.ny) + " grid");
-    return {static_cast<int>(i), static_cast<int>(j)};
-}
-
-const FlowRecord* FlowTable::find(int i, int j) const {
-    if (!grid.inside(i, j) || position.empty()) return nullptr;
-    const int k = position[grid.index(i, j)];
-    return k < 0 ? nullptr : &cells[k];
-}
-
-FlowTable read_flow_table(const std::string& path) {
-    Table t = read_table_file(path, "flow", flow_table_columns());
-    FlowTable ft;
-    ft.header = t.header;
-    ft.source = t.source;
-    ft.grid = grid_of(t.header, t.source);
-    ft.position.assign(ft.grid.cells(), -1);
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        FlowRecord rec;
-        std::tie(rec.i, rec.j) = cell_of_row(t, r, ft.grid);
-        int& slot = ft.position[ft.grid.index(rec.i, rec.j)];
-        if (slot >= 0)
-            throw InputError(t.source + ":" + std::to_string(t.line_of(r)) + ": cell (" + std::to_string(rec.i) +
-                             "," + std::to_string(rec.j) + ") given twice");
-        slot = static_cast<int>(ft.cells.size());
-        rec.occupancy = t.integer(r, 2);
-        double* v[] = {&rec.Jx, &rec.Jx_err, &rec.Jy, &rec.Jy_err, &rec.Pxout,
-                       &rec.Pyout, &rec.ex, &rec.ey, &rec.Pperp, &rec.Pperp_err};
-        for (std::size_t k = 0; k < 10; ++k) *v[k] = t.number(r, 3 + k);
-        rec.flag = t.rows[r][13];
-        ft.cells.push_back(rec);
-    }
-    return ft;
-}
-
-TempsTable read_temps_table(const std::string& path) {
-    Table t = read_table_file(path, "temps", temps_table_columns());
-    TempsTable tt;
-    tt.header = t.header;
-    tt.source = t.source;
-    tt.grid = grid_of(t.header, t.source);
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        TempsRecord rec;
-        std::tie(rec.i, rec.j) = cell_of_row(t, r, tt.grid);
-        double* v[] = {&rec.f_over_mg, &rec.f, &rec.Jperp, &rec.Jperp_err, &rec.Pperp, &rec.T, &rec.T_err};
-        for (std::size_t k = 0; k < 7; ++k) *v[k] = t.number(r, 2 + k);
-        rec.flag = t.rows[r][9];
-        tt.rows.push_back(rec);
-    }
-    return tt;
 }
 
 }  // namespace vt

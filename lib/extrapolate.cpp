@@ -10,95 +10,18 @@
 #include <utility>
 
 #include "errors.hpp"
-#include "io.hpp"
+#include "experiment.hpp"
+#include "table_rows.hpp"
 
 namespace vt {
 
-namespace {
+static const double nan = std::numeric_limits<double>::quiet_NaN();
 
-const double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::string where_row(const Table& t, std::size_t r) {
-    return t.source + ":" + std::to_string(t.line_of(r));
-}
-
-int cell_index(const Table& t, std::size_t r, std::size_t c) {
-    long long v = t.integer(r, c);
-    if (v < 1 || v > 1000000)
-        throw InputError(where_row(t, r) + ": column " + t.columns[c] +
-                         ": expected a cell index in 1..1000000, found " + std::to_string(v));
-    return static_cast<int>(v);
-}
-
-std::string flag_word(const Table& t, std::size_t r, std::size_t c) {
-    const std::string& s = t.rows[r][c];
-    if (s.empty() || s.find(' ') != std::string::npos)
-        throw InputError(where_row(t, r) + ": column " + t.columns[c] + ": expected a flag word, found '" +
-                         s + "'");
-    return s;
-}
-
-// The same keys einstein compares between counts files (lib/einstein.cpp):
-// the grid, the units, the sampling interval, the species and every scene
-// value except the seed and the duration of the run.
-bool is_physics_key(const std::string& key) {
-    if (key.rfind("scene.", 0) == 0) return key != "scene.run.seed" && key != "scene.run.duration";
-    return key == "grid" || key == "mass" || key == "gravity" || key == "sample_dt" || key == "species" ||
-           key == "species_filter";
-}
-
-}  // namespace
-
-const std::vector<std::string>& temps_columns() {
-    static const std::vector<std::string> c = {"i", "j", "f_over_mg", "f", "Jperp",
-                                               "Jperp_err", "Pperp", "T", "T_err", "flag"};
-    return c;
-}
-
-Table read_temps_file(const std::string& path) { return read_table_file(path, "temps", temps_columns()); }
-
-std::vector<TempsPoint> temps_points(const Table& t) {
-    const std::size_t ci = t.column("i"), cj = t.column("j"), cf = t.column("f"), cT = t.column("T"),
-                      cE = t.column("T_err"), cflag = t.column("flag");
-    std::vector<TempsPoint> out;
-    out.reserve(t.rows.size());
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        TempsPoint p;
-        p.i = cell_index(t, r, ci);
-        p.j = cell_index(t, r, cj);
-        p.f = t.number(r, cf);
-        if (!std::isfinite(p.f))
-            throw InputError(where_row(t, r) + ": column f: expected a finite force, found nan");
-        p.T = t.number(r, cT);
-        p.T_err = t.number(r, cE);
-        p.flag = flag_word(t, r, cflag);
-        out.push_back(std::move(p));
-    }
-    return out;
-}
-
-bool usable(const TempsPoint& p) {
+bool usable(const TempsRecord& p) {
     return p.flag == "ok" && std::isfinite(p.T) && std::isfinite(p.T_err) && p.T_err > 0;
 }
 
-void require_same_scene(const Header& a, const std::string& a_name, const Header& b,
-                        const std::string& b_name) {
-    std::set<std::string> keys;
-    for (const Header* h : {&a, &b})
-        for (const auto& e : h->entries())
-            if (is_physics_key(e.first)) keys.insert(e.first);
-    for (const auto& key : keys) {
-        const auto va = a.all(key), vb = b.all(key);
-        if (va == vb) continue;
-        auto show = [](const std::vector<std::string>& v) {
-            return v.empty() ? std::string("(no such line)") : "'" + truncate_for_message(join(v, "; ")) + "'";
-        };
-        throw InputError(a_name + " and " + b_name + " describe different scenes or grids: '" + key + "' is " +
-                         show(va) + " in " + a_name + " but " + show(vb) + " in " + b_name);
-    }
-}
-
-TeffRow fit_cell(int i, int j, const std::vector<TempsPoint>& points, const ExtrapOptions& opt) {
+TeffRow fit_cell(int i, int j, const std::vector<TempsRecord>& points, const ExtrapOptions& opt) {
     TeffRow row;
     row.i = i;
     row.j = j;
@@ -141,8 +64,8 @@ TeffRow fit_cell(int i, int j, const std::vector<TempsPoint>& points, const Extr
     return row;
 }
 
-std::vector<TeffRow> extrapolate(const std::vector<TempsPoint>& points, const ExtrapOptions& opt) {
-    std::map<std::pair<int, int>, std::vector<TempsPoint>> by_cell;  // key (j, i): layer by layer
+std::vector<TeffRow> extrapolate(const std::vector<TempsRecord>& points, const ExtrapOptions& opt) {
+    std::map<std::pair<int, int>, std::vector<TempsRecord>> by_cell;  // key (j, i): layer by layer
     for (const auto& p : points) by_cell[{p.j, p.i}].push_back(p);
     std::vector<TeffRow> out;
     for (const auto& [cell, pts] : by_cell) {
@@ -163,26 +86,21 @@ void validate(const ExtrapOptions& opt) {
 TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapOptions& opt) {
     validate(opt);
     if (paths.empty()) throw InputError("no temps table given (use '-' for standard input)");
-    Header first_header;  // every file is compared with the first
-    std::string first_name;
-    std::vector<TempsPoint> points;
+    std::vector<TempsTable> tables;
     bool stdin_used = false;
     for (const auto& path : paths) {
         if (path == "-") {
             if (stdin_used) throw InputError("'-' (standard input) given more than once");
             stdin_used = true;
         }
-        Table t = read_temps_file(path);
-        if (first_name.empty()) {
-            first_header = t.header;
-            first_name = t.source;
-        }
-        require_same_scene(first_header, first_name, t.header, t.source);
-        auto p = temps_points(t);
-        points.insert(points.end(), p.begin(), p.end());
+        tables.push_back(read_temps_table(path));
+        const TempsTable& first = tables.front();
+        require_same_experiment(first.header, first.source, tables.back().header, tables.back().source);
     }
+    std::vector<TempsRecord> points;
+    for (const auto& t : tables) points.insert(points.end(), t.rows.begin(), t.rows.end());
     TeffTable out;
-    out.header = first_header;
+    out.header = tables.front().header;
     out.header.add("extrap.max_rel_error", opt.max_rel_error);
     out.header.add("extrap.min_p_value", opt.min_p_value);
     out.header.add("extrap.drop_flagged", opt.drop_flagged ? "1" : "0");
@@ -214,14 +132,18 @@ void write_teff(std::FILE* out, const Header& header, const std::vector<TeffRow>
 
 Table read_teff_file(const std::string& path) { return read_table_file(path, "teff", teff_columns()); }
 
+// The teff table's cells are not checked against a grid: it is read back
+// only to be matched, cell by cell, against a flow table that has one.
+static constexpr long long max_cell_index = 1000000;
+
 std::vector<TeffRow> teff_rows(const Table& t) {
     std::vector<TeffRow> out;
     out.reserve(t.rows.size());
     std::set<std::pair<int, int>> seen;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
         TeffRow row;
-        row.i = cell_index(t, r, 0);
-        row.j = cell_index(t, r, 1);
+        row.i = cell_index(t, r, 0, max_cell_index);
+        row.j = cell_index(t, r, 1, max_cell_index);
         row.Teff = t.number(r, 2);
         row.Teff_err = t.number(r, 3);
         row.slope = t.number(r, 4);

@@ -1,9 +1,9 @@
 #pragma once
 // extrap: the zero-force limit of the local temperature. Per cell, the
 // weighted least-squares line T(f) = Teff + slope f through its (f, T +- sigma)
-// points (temps tables, one or several), and the teff table that carries the
-// result to `correct`. Statistics and flags: docs/analysis.md; the table
-// format: docs/formats/teff.md.
+// points (temps tables, one or several: temps_table.hpp), and the teff table
+// that carries the result to `correct`. Statistics and flags:
+// docs/analysis.md; the teff format: docs/formats/teff.md.
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -11,42 +11,15 @@
 
 #include "header.hpp"
 #include "table.hpp"
+#include "temps_table.hpp"
 
 namespace vt {
 
-// ---- the temps table (einstein's output), as extrap reads it ----
-
-const std::vector<std::string>& temps_columns();
-
-// One temps row: the temperature T +- T_err of cell (i,j) measured with the
-// force f (= f_over_mg m g); `flag` is "ok" or einstein's reason.
-struct TempsPoint {
-    int i = 0, j = 0;
-    double f = 0, T = 0, T_err = 0;
-    std::string flag;
-};
-
-// Reads a temps table ("-" = standard input); refuses another kind or the
-// wrong columns, naming the file.
-Table read_temps_file(const std::string& path);
-// The rows of a temps table, validated (integer cells >= 1, finite f).
-std::vector<TempsPoint> temps_points(const Table& temps);
-
-// A point enters the fit only if its flag is "ok", T is finite and T_err is
-// finite and > 0 (the weight is 1/T_err^2).
-bool usable(const TempsPoint& p);
-
-// ---- tables of one experiment must describe the same scene and grid ----
-
-// Refuses (InputError, naming both sources and the key) when two headers
-// differ in a physics key, as einstein does for counts files: grid, mass,
-// gravity, sample_dt, species, species_filter and every scene.* key except
-// scene.run.seed and scene.run.duration. All lines of a key are compared (in
-// order); a key present in one header only is a difference too.
-void require_same_scene(const Header& a, const std::string& a_name, const Header& b,
-                        const std::string& b_name);
-
 // ---- the fit ----
+
+// A temps row enters the fit only if its flag is "ok", T is finite and T_err
+// is finite and > 0 (the weight is 1/T_err^2).
+bool usable(const TempsRecord& p);
 
 struct ExtrapOptions {
     double max_rel_error = 0.5;  // large_error above this |Teff_err / Teff|
@@ -64,11 +37,11 @@ struct TeffRow {
 
 // The weighted fit of one cell through all of `points` that are usable();
 // fewer than two distinct forces gives nan values and too_few_forces.
-TeffRow fit_cell(int i, int j, const std::vector<TempsPoint>& points, const ExtrapOptions& opt);
+TeffRow fit_cell(int i, int j, const std::vector<TempsRecord>& points, const ExtrapOptions& opt);
 
 // fit_cell for every cell that has at least one row in `points`, ordered by
 // (j, i); flagged cells left out if opt.drop_flagged.
-std::vector<TeffRow> extrapolate(const std::vector<TempsPoint>& points, const ExtrapOptions& opt);
+std::vector<TeffRow> extrapolate(const std::vector<TempsRecord>& points, const ExtrapOptions& opt);
 
 // ---- the whole tool ----
 
@@ -79,8 +52,9 @@ struct TeffTable {
 
 // Refuses options out of range (InputError).
 void validate(const ExtrapOptions& opt);
-// Reads every temps file ("-" at most once), refuses files of different
-// scenes (naming both and the key), and fits every cell over all files.
+// Reads every temps file ("-" at most once, read_temps_table), refuses files
+// of different experiments (require_same_experiment: every file against the
+// first), and fits every cell over all files.
 TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapOptions& opt);
 
 // "N cells: a ok, b too_few_forces, ..." for the tools' stderr line.

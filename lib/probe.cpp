@@ -5,19 +5,12 @@
 #include <map>
 #include <sstream>
 
+#include "counts.hpp"
 #include "errors.hpp"
-#include "table.hpp"
+#include "flow_table.hpp"
+#include "table_rows.hpp"
 
 namespace vt {
-
-namespace {
-
-const std::vector<std::string> flow_columns = {"i",     "j",      "occupancy", "Jx", "Jx_err",    "Jy",       "Jy_err",
-                                               "Pxout", "Pyout", "ex",        "ey", "Pperp", "Pperp_err", "flag"};
-
-std::string cell_name(int i, int j) { return "(" + std::to_string(i) + "," + std::to_string(j) + ")"; }
-
-}  // namespace
 
 std::vector<std::pair<int, int>> parse_cell_list(const std::string& text) {
     std::vector<std::pair<int, int>> cells;
@@ -70,38 +63,28 @@ ProbePlan forced_cells(const Scene& scene, const ProbeRequest& req) {
     if (req.direction) {
         for (const auto& c : req.cells) dirs[c] = *req.direction;
     } else {
-        const Table flow = read_table_file(req.flow_path, "flow", flow_columns);
-        const std::size_t ci = flow.column("i"), cj = flow.column("j"), cx = flow.column("ex"),
-                          cy = flow.column("ey"), cf = flow.column("flag");
-        const Header echo = scene.echo();
-        for (const auto& ref : {"scene.cells.ell", "scene.cells.nx", "scene.cells.ny", "scene.cells.frame"}) {
-            const auto theirs = flow.header.find(ref);
-            const std::string ours = echo.get(ref, scene.source);
-            if (theirs && *theirs != ours)
-                throw InputError(req.flow_path + ": its grid (" + ref + " " + *theirs + ") differs from " + scene.source +
-                                 " (" + ours + ")");
-        }
-        for (std::size_t r = 0; r < flow.rows.size(); ++r) {
-            const auto cell = std::make_pair(static_cast<int>(flow.integer(r, ci)), static_cast<int>(flow.integer(r, cj)));
-            bool wanted = false;
-            for (const auto& c : req.cells) wanted |= c == cell;
-            if (!wanted) continue;
-            const double ex = flow.number(r, cx), ey = flow.number(r, cy);
-            if ((std::isnan(ex) || std::isnan(ey)) && req.skip_unresolved) {
-                plan.skipped.add("skipped_cell", std::to_string(cell.first) + " " + std::to_string(cell.second) + " " +
-                                                     flow.rows[r][cf]);
-                dirs[cell] = {std::nan(""), std::nan("")};
+        const FlowTable flow = read_flow_table(req.flow_path);
+        // The flow table's grid key is the grid its counts were made on (cellify
+        // may have overridden the scene's), so it is the one to compare.
+        if (format_grid(flow.grid) != format_grid(g))
+            throw InputError(flow.source + ": its grid (nx ny ell frame: " + format_grid(flow.grid) +
+                             ") differs from the grid of " + scene.source + " (" + format_grid(g) + ")");
+        for (const auto& c : req.cells) {
+            const FlowRecord* row = flow.find(c.first, c.second);
+            if (!row)
+                throw InputError(flow.source + ": cell " + cell_name(c.first, c.second) + " is not in the flow table");
+            if (std::isnan(row->ex) || std::isnan(row->ey)) {
+                if (!req.skip_unresolved)
+                    throw InputError(flow.source + ": cell " + cell_name(c.first, c.second) +
+                                     " has no flow direction (flag '" + row->flag +
+                                     "'); choose another cell or give --direction");
+                plan.skipped.add("skipped_cell",
+                                 std::to_string(c.first) + " " + std::to_string(c.second) + " " + row->flag);
+                dirs[c] = {std::nan(""), std::nan("")};
                 continue;
             }
-            if (std::isnan(ex) || std::isnan(ey))
-                throw InputError(req.flow_path + ":" + std::to_string(flow.line_of(r)) + ": cell " +
-                                 cell_name(cell.first, cell.second) + " has no flow direction (flag '" + flow.rows[r][cf] +
-                                 "'); choose another cell or give --direction");
-            dirs[cell] = {ex, ey};
+            dirs[c] = {row->ex, row->ey};
         }
-        for (const auto& c : req.cells)
-            if (!dirs.count(c))
-                throw InputError(req.flow_path + ": cell " + cell_name(c.first, c.second) + " is not in the flow table");
     }
     for (const auto& c : req.cells)
         if (!std::isnan(dirs[c].first)) plan.forced.push_back({c.first, c.second, dirs[c].first, dirs[c].second, req.f_over_mg});

@@ -1,12 +1,12 @@
 // bedstats: bulk figures of a bed from its trajectory stream.
 #include <boost/program_options.hpp>
 #include <cmath>
-#include <iostream>
 
 #include "bedstats.hpp"
 #include "cli.hpp"
 #include "errors.hpp"
 #include "io.hpp"
+#include "options.hpp"
 
 namespace po = boost::program_options;
 
@@ -23,15 +23,8 @@ int main(int argc, char** argv) {
             "blocks", po::value<int>()->default_value(32), "blocks for the standard errors")(
             "allow-truncated", po::bool_switch(), "keep the complete frames of a truncated stream")(
             "input", po::value<std::string>()->default_value("-"), "trajectory (also positional; - is stdin)");
-        po::positional_options_description pos;
-        pos.add("input", 1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
-        po::notify(vm);
-        if (vm.count("help")) {
-            std::cout << desc;
-            return 0;
-        }
+        if (!vt::parse_options(argc, argv, desc, {}, {"input", 1}, vm)) return 0;
         vt::InputFile file(vm["input"].as<std::string>());
         vt::TrajectoryReader in(file.get(), file.name(), vm["allow-truncated"].as<bool>());
         const auto w = in.meta().header.find("width");

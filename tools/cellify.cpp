@@ -9,6 +9,7 @@
 #include "errors.hpp"
 #include "header.hpp"
 #include "io.hpp"
+#include "options.hpp"
 #include "trajectory.hpp"
 
 namespace po = boost::program_options;
@@ -42,17 +43,8 @@ int main(int argc, char** argv) {
                                 "header then says 'truncated yes')");
         po::options_description hidden;
         hidden.add_options()("input", po::value(&input));
-        po::options_description all;
-        all.add(visible).add(hidden);
-        po::positional_options_description pos;
-        pos.add("input", 1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-        if (vm.count("help")) {
-            std::cout << visible << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, visible, hidden, {"input", 1}, vm)) return 0;
         if (vm.count("ell")) opt.grid.ell = ell;
         if (vm.count("nx")) opt.grid.nx = nx;
         if (vm.count("ny")) opt.grid.ny = ny;

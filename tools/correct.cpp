@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "correction.hpp"
 #include "errors.hpp"
+#include "options.hpp"
 
 namespace po = boost::program_options;
 
@@ -29,17 +30,8 @@ int main(int argc, char** argv) {
             "flag unstable_denominator when |1+S| is within this many errors of 0");
         po::options_description hidden;
         hidden.add_options()("teff", po::value(&teff));
-        po::options_description all;
-        all.add(visible).add(hidden);
-        po::positional_options_description positional;
-        positional.add("teff", 1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
-        if (vm.count("help")) {
-            std::cout << visible << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, visible, hidden, {"teff", 1}, vm)) return 0;
         if (flow.empty()) throw vt::InputError("--flow FLOW.tsv is required (see --help)");
         if (teff.empty()) throw vt::InputError("no teff table given (use '-' for standard input)");
 

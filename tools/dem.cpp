@@ -1,10 +1,10 @@
 // dem: simulate a scene and write its trajectory stream on stdout.
 #include <boost/program_options.hpp>
 #include <cstdio>
-#include <iostream>
 
 #include "cli.hpp"
 #include "dem/simulate.hpp"
+#include "options.hpp"
 
 namespace po = boost::program_options;
 
@@ -20,16 +20,11 @@ int main(int argc, char** argv) {
             "print k, eta, analytic and measured e and t_c of every contact type as a table, then exit")(
             "describe", po::bool_switch(), "print the resolved scene (every scene.* key, derived ones too), then exit");
         vt::add_simulation_options(desc);
-        po::positional_options_description pos;
-        pos.add("scene", 1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
-        po::notify(vm);
-        if (vm.count("help")) {
-            std::cout << desc << "\nThe trajectory format is described in docs/formats/trajectory.md; the scene keys "
-                                 "and their defaults in docs/scenes.md.\n";
+        if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm,
+                               "The trajectory format is described in docs/formats/trajectory.md; the scene keys "
+                               "and their defaults in docs/scenes.md.\n"))
             return 0;
-        }
         const vt::SimulationRequest req = vt::simulation_request(vm);
         const vt::Scene scene = vt::load_scene(req.scene_path, req.overrides);
         static char buffer[1 << 20];

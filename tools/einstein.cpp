@@ -8,6 +8,7 @@
 #include "counts.hpp"
 #include "einstein.hpp"
 #include "errors.hpp"
+#include "options.hpp"
 
 namespace po = boost::program_options;
 
@@ -30,17 +31,8 @@ int main(int argc, char** argv) {
              "a baseline counts file (repeat for replicas); switches to the temps table");
         po::options_description hidden;
         hidden.add_options()("input", po::value(&paths));
-        po::options_description all;
-        all.add(visible).add(hidden);
-        po::positional_options_description pos;
-        pos.add("input", -1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-        if (vm.count("help")) {
-            std::cout << visible << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, visible, hidden, {"input", -1}, vm)) return 0;
         if (paths.empty())
             throw vt::InputError(base_paths.empty() ? "no counts file given (see --help)"
                                                     : "no probe counts file given after the --base files");

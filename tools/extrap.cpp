@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "extrapolate.hpp"
+#include "options.hpp"
 
 namespace po = boost::program_options;
 
@@ -30,17 +31,8 @@ int main(int argc, char** argv) {
             "leave cells whose flag is not 'ok' out of the output");
         po::options_description hidden;
         hidden.add_options()("temps", po::value(&inputs));
-        po::options_description all;
-        all.add(visible).add(hidden);
-        po::positional_options_description positional;
-        positional.add("temps", -1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(all).positional(positional).run(), vm);
-        if (vm.count("help")) {
-            std::cout << visible << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, visible, hidden, {"temps", -1}, vm)) return 0;
 
         vt::TeffTable table = vt::extrapolate_files(inputs, opt);
         table.header.add_provenance("extrap", vt::command_line(argc, argv));

@@ -1,11 +1,11 @@
 // probe: dem with a small force f e_perp on chosen cells.
 #include <boost/program_options.hpp>
 #include <cstdio>
-#include <iostream>
 
 #include "cli.hpp"
 #include "dem/simulate.hpp"
 #include "errors.hpp"
+#include "options.hpp"
 #include "probe.hpp"
 
 namespace po = boost::program_options;
@@ -30,15 +30,8 @@ int main(int argc, char** argv) {
             "skip-unresolved", po::bool_switch(),
             "drop cells the flow table gives no direction (recorded as skipped_cell lines) instead of refusing");
         vt::add_simulation_options(desc);
-        po::positional_options_description pos;
-        pos.add("scene", 1);
         po::variables_map vm;
-        po::store(po::command_line_parser(argc, argv).options(desc).positional(pos).run(), vm);
-        po::notify(vm);
-        if (vm.count("help")) {
-            std::cout << desc;
-            return 0;
-        }
+        if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm)) return 0;
         if (!vm.count("cells")) throw vt::InputError("--cells is required");
         if (!vm.count("f-over-mg")) throw vt::InputError("--f-over-mg is required");
         const vt::SimulationRequest req = vt::simulation_request(vm);

@@ -92,8 +92,8 @@ check "$tmp/t.temps" T "$c2" nan
 # Grids and roles.
 "$BIN/cellify" --blocks 2 --nx 4 "$D/cellify-hand.traj" > "$tmp/nx4.counts" 2> /dev/null
 "$BIN/cellify" --blocks 2 "$D/cellify-hand.traj" > "$tmp/nx3.counts" 2> /dev/null
-expect 2 "nx3.counts and .*nx4.counts differ in 'grid'" "$BIN/einstein" "$tmp/nx3.counts" "$tmp/nx4.counts"
-expect 2 "nx3.counts and .*probe-a.counts differ in" "$BIN/einstein" --base "$tmp/nx3.counts" "$D/einstein-flags-probe-a.counts"
+expect 2 "nx3.counts and .*nx4.counts describe different scenes or grids: 'grid'" "$BIN/einstein" "$tmp/nx3.counts" "$tmp/nx4.counts"
+expect 2 "nx3.counts and .*probe-a.counts describe different scenes or grids" "$BIN/einstein" --base "$tmp/nx3.counts" "$D/einstein-flags-probe-a.counts"
 expect 2 "differ in 'force_cell'" "$BIN/einstein" "$D/einstein-flags-base.counts" "$D/einstein-flags-probe-a.counts"
 expect 0 'flow of forced runs' "$BIN/einstein" "$D/einstein-flags-probe-a.counts"
 expect 2 'given with --base' "$BIN/einstein" --base "$D/einstein-flags-probe-a.counts" "$D/einstein-flags-probe-b.counts"

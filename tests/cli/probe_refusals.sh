@@ -8,6 +8,7 @@ scene=$SRC/pipelines/scenes/uniform.ini
 # A flow table by hand: cell (5,5) has a direction, (6,9) is flagged.
 {
     printf '# vibrotemp-flow 1\n# scene.cells.ell 1\n# scene.cells.nx 11\n# scene.cells.ny 13\n# scene.cells.frame vessel\n'
+    printf '# grid 11 13 1 vessel\n'
     printf 'i\tj\toccupancy\tJx\tJx_err\tJy\tJy_err\tPxout\tPyout\tex\tey\tPperp\tPperp_err\tflag\n'
     printf '5\t5\t100\t0.1\t0.01\t0\t0.01\t0.2\t0.2\t0\t1\t0.2\t0.01\tok\n'
     printf '6\t9\t100\t0\t0.01\t0\t0.01\t0.2\t0.2\tnan\tnan\tnan\tnan\tflow_unresolved\n'
@@ -23,6 +24,12 @@ expect_refusal() {  # expected-message, then the probe arguments
 }
 
 expect_refusal "is not in the flow table" --flow "$scratch/flow.tsv" --cells "4,4" --f-over-mg 0.1
+# The grid key is the flow's grid (cellify --nx 12 on this scene): it must be the scene's.
+sed 's/^# grid 11 13 1 vessel$/# grid 12 13 1 vessel/' "$scratch/flow.tsv" > "$scratch/nx12.tsv"
+expect_refusal "nx12.tsv: its grid (nx ny ell frame: 12 13 1 vessel) differs from the grid of $scene (11 13 1 vessel)" \
+    --flow "$scratch/nx12.tsv" --cells "5,5" --f-over-mg 0.1
+grep -v '^# grid ' "$scratch/flow.tsv" > "$scratch/nogrid.tsv"
+expect_refusal "nogrid.tsv: header has no 'grid' line" --flow "$scratch/nogrid.tsv" --cells "5,5" --f-over-mg 0.1
 expect_refusal "has no flow direction (flag 'flow_unresolved')" --flow "$scratch/flow.tsv" --cells "6,9" --f-over-mg 0.1
 expect_refusal "is outside the 11x13 grid" --direction 1,0 --cells "12,3" --f-over-mg 0.1
 expect_refusal "are 2 cells apart (Chebyshev)" --direction 1,0 --cells "4,4 6,5" --f-over-mg 0.1

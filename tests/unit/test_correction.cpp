@@ -23,8 +23,8 @@ FlowVector polar(double magnitude, double degrees, double err = 0) {
     return {magnitude * std::cos(a), magnitude * std::sin(a), err, err};
 }
 
-// A flow field on an nx x ny grid, every cell "ok" unless changed; written
-// into a flow Table as einstein would (e_perp = (-Jy, Jx)/|J|).
+// A flow field on an nx x ny grid, every cell "ok" unless changed; as a flow
+// table the way einstein writes it (e_perp = (-Jy, Jx)/|J|).
 struct Field {
     int nx, ny;
     std::map<std::pair<int, int>, FlowVector> J;
@@ -34,21 +34,22 @@ struct Field {
         for (int i = 1; i <= nx; ++i)
             for (int j = 1; j <= ny; ++j) J[{i, j}] = all;
     }
-    vt::Table table(const std::string& name = "mem.flow") const {
-        vt::Table t;
-        t.kind = "flow";
+    vt::FlowTable table(const std::string& name = "mem.flow") const {
+        vt::FlowTable t;
         t.source = name;
-        t.columns = vt::flow_columns();
+        t.grid.nx = nx;
+        t.grid.ny = ny;
         for (const auto& [cell, v] : J) {
             const double norm = std::hypot(v.Jx, v.Jy);
             auto it = flag.find(cell);
-            const std::string fl = it == flag.end() ? "ok" : it->second;
-            auto num = [](double x) { return vt::format_double(x); };
-            t.rows.push_back({std::to_string(cell.first), std::to_string(cell.second), "100", num(v.Jx),
-                              num(v.Jx_err), num(v.Jy), num(v.Jy_err), "0.1", "0.1",
-                              num(norm > 0 ? -v.Jy / norm : NAN), num(norm > 0 ? v.Jx / norm : NAN), "0.1",
-                              "0.01", fl});
-            t.row_lines.push_back(static_cast<long>(t.rows.size()) + 3);
+            vt::FlowRecord r;
+            r.i = cell.first, r.j = cell.second, r.occupancy = 100;
+            r.Jx = v.Jx, r.Jx_err = v.Jx_err, r.Jy = v.Jy, r.Jy_err = v.Jy_err;
+            r.Pxout = r.Pyout = r.Pperp = 0.1, r.Pperp_err = 0.01;
+            r.ex = norm > 0 ? -v.Jy / norm : NAN;
+            r.ey = norm > 0 ? v.Jx / norm : NAN;
+            r.flag = it == flag.end() ? "ok" : it->second;
+            t.add(r, name);
         }
         return t;
     }
@@ -59,8 +60,7 @@ vt::TeffRow teff(int i, int j, double T, double err, std::string flag = "ok") {
 }
 
 vt::T0Row correct(const Field& field, const vt::TeffRow& t, vt::CorrectOptions opt = {}) {
-    const vt::FlowField flow(field.table());
-    return vt::correct_cell(t, flow, opt);
+    return vt::correct_cell(t, field.table(), opt);
 }
 
 // The neighbour J vectors of (i,j) in neighbour_offsets order.
@@ -330,7 +330,7 @@ TEST_CASE("correct: the summary uses only cells flagged ok") {
 
 TEST_CASE("correct: refusals — a cell not in the flow table, another scene") {
     Field field(3, 3, {0.3, 0, 0.01, 0.01});
-    vt::Table flow = field.table("base.flow");
+    vt::FlowTable flow = field.table("base.flow");
     vt::Table t;
     t.kind = "teff";
     t.source = "run.teff";

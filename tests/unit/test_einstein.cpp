@@ -279,11 +279,11 @@ TEST_CASE("einstein: replicas combine, other scenes and roles are refused", "[ei
     other[1].grid.nx = 3;
     other[1].header.set("grid", "3 2 1 vessel");
     CHECK_THROWS_WITH(vt::compute_flow(other),
-                      Catch::Contains("b1 and b2 differ in 'grid'") &&
-                          Catch::Contains("'2 2 1 vessel' vs '3 2 1 vessel'"));
+                      Catch::Contains("b1 and b2 describe different scenes or grids: "
+                                      "'grid' is '2 2 1 vessel' in b1 but '3 2 1 vessel' in b2"));
     other = base;
     other[1].header.set("scene.cells.nx", "5");
-    CHECK_THROWS_WITH(vt::compute_flow(other), Catch::Contains("differ in 'scene.cells.nx'"));
+    CHECK_THROWS_WITH(vt::compute_flow(other), Catch::Contains("'scene.cells.nx' is '2' in b1 but '5' in b2"));
     other = base;
     other[0].header.add("scene.drive.omega", "6.2");
     CHECK_THROWS_WITH(vt::compute_flow(other),

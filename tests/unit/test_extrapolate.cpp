@@ -1,5 +1,5 @@
-// extrap: the weighted straight-line fit, its flags, the scene check and the
-// teff table. Expected values come from the closed-form weighted least-squares
+// extrap: the weighted straight-line fit, its flags and the teff table (the
+// check that temps files are of one experiment: test_experiment.cpp). Expected values come from the closed-form weighted least-squares
 // formulas, written out here independently of GSL.
 #include <catch2/catch.hpp>
 
@@ -11,13 +11,20 @@
 #include "errors.hpp"
 #include "extrapolate.hpp"
 
-using vt::TempsPoint;
+using vt::TempsRecord;
 
 namespace {
 
-std::vector<TempsPoint> points_of(int i, int j, const std::vector<std::array<double, 3>>& fts) {
-    std::vector<TempsPoint> out;
-    for (const auto& p : fts) out.push_back({i, j, p[0], p[1], p[2], "ok"});
+// A temps row with the fields the fit reads.
+TempsRecord point(int i, int j, double f, double T, double T_err) {
+    TempsRecord p;
+    p.i = i, p.j = j, p.f = f, p.T = T, p.T_err = T_err, p.flag = "ok";
+    return p;
+}
+
+std::vector<TempsRecord> points_of(int i, int j, const std::vector<std::array<double, 3>>& fts) {
+    std::vector<TempsRecord> out;
+    for (const auto& p : fts) out.push_back(point(i, j, p[0], p[1], p[2]));
     return out;
 }
 
@@ -25,7 +32,7 @@ std::vector<TempsPoint> points_of(int i, int j, const std::vector<std::array<dou
 struct Closed {
     double a, b, var_a, var_b, chi2;
 };
-Closed closed_form(const std::vector<TempsPoint>& pts) {
+Closed closed_form(const std::vector<TempsRecord>& pts) {
     double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
     for (const auto& p : pts) {
         const double w = 1 / (p.T_err * p.T_err);
@@ -43,12 +50,12 @@ const vt::ExtrapOptions defaults;
 
 TEST_CASE("extrap: points on an exact line give back its intercept and slope") {
     // T = 2.5 + 0.13 f at the paper's four forces (f = f_over_mg * 98), unequal errors.
-    std::vector<TempsPoint> pts;
+    std::vector<TempsRecord> pts;
     const double sig[] = {0.05, 0.1, 0.2, 0.07};
     int k = 0;
     for (double fmg : {0.1, 0.2, 0.4, 0.5}) {
         const double f = fmg * 98;
-        pts.push_back({5, 3, f, 2.5 + 0.13 * f, sig[k++], "ok"});
+        pts.push_back(point(5, 3, f, 2.5 + 0.13 * f, sig[k++]));
     }
     auto r = vt::fit_cell(5, 3, pts, defaults);
     CHECK(r.flag == "ok");
@@ -140,7 +147,7 @@ TEST_CASE("extrap: nonpositive_teff and poor_fit") {
 }
 
 TEST_CASE("extrap: cells are grouped, ordered by (j, i), and --drop-flagged drops") {
-    std::vector<TempsPoint> pts;
+    std::vector<TempsRecord> pts;
     for (auto p : points_of(5, 4, {{{1, 2.5, 0.1}}, {{2, 3.0, 0.1}}})) pts.push_back(p);
     for (auto p : points_of(6, 3, {{{1, 2.0, 0.1}}})) pts.push_back(p);
     for (auto p : points_of(4, 4, {{{2, 2.0, 0.1}}, {{1, 1.5, 0.1}}})) pts.push_back(p);
@@ -157,39 +164,6 @@ TEST_CASE("extrap: cells are grouped, ordered by (j, i), and --drop-flagged drop
     REQUIRE(kept.size() == 2);
     CHECK(kept[0].flag == "ok");
     CHECK(kept[1].flag == "ok");
-}
-
-TEST_CASE("extrap: tables of different scenes or grids are refused, naming both and the key") {
-    vt::Header a, b;
-    for (auto* h : {&a, &b}) {
-        h->add("scene.cells.nx", "11");
-        h->add("scene.run.seed", h == &a ? "1" : "2");  // replicas may differ in seed and duration
-        h->add("scene.run.duration", h == &a ? "100" : "400");
-        h->add("command", h == &a ? "einstein x" : "einstein y");
-        h->add("force_cell", h == &a ? "5 3 0 1 0.1" : "5 3 0 1 0.2");
-        h->add("grid", "11 13 1 vessel");
-        h->add("species", "a 100 0.5 1");
-    }
-    CHECK_NOTHROW(vt::require_same_scene(a, "A.temps", b, "B.temps"));
-    SECTION("a scene key differs") {
-        b.set("scene.cells.nx", "12");
-        CHECK_THROWS_WITH(vt::require_same_scene(a, "A.temps", b, "B.temps"),
-                          Catch::Contains("A.temps") && Catch::Contains("B.temps") &&
-                              Catch::Contains("scene.cells.nx"));
-    }
-    SECTION("the grid differs") {
-        b.set("grid", "11 13 1 lab");
-        CHECK_THROWS_WITH(vt::require_same_scene(a, "A.temps", b, "B.temps"), Catch::Contains("'grid'"));
-    }
-    SECTION("a species line more") {
-        b.add("species", "b 50 0.5 1");
-        CHECK_THROWS_AS(vt::require_same_scene(a, "A.temps", b, "B.temps"), vt::InputError);
-    }
-    SECTION("a scene key in one file only") {
-        b.add("scene.friction.mu", "0.5");
-        CHECK_THROWS_WITH(vt::require_same_scene(a, "A.temps", b, "B.temps"),
-                          Catch::Contains("scene.friction.mu") && Catch::Contains("(no such line) in A.temps"));
-    }
 }
 
 TEST_CASE("extrap: the teff table reads back what was written") {
