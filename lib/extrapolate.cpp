@@ -44,6 +44,25 @@ TeffRow fit_cell(int i, int j, const std::vector<TempsRecord>& points, const Ext
     double c0, c1, cov00, cov01, cov11, chisq;
     gsl_fit_wlinear(f.data(), 1, w.data(), 1, T.data(), 1, f.size(), &c0, &c1, &cov00, &cov01, &cov11,
                     &chisq);
+    if (opt.model_weights) {
+        // Fixed point of w_i = 1 / (sigma_i T_line(f_i) / T_i)^2; a line that
+        // goes through zero or below at a point keeps the plain weights.
+        std::vector<double> base = w, mw(w.size());
+        for (int iter = 0; iter < 50; ++iter) {
+            bool positive = true;
+            for (std::size_t k = 0; k < f.size(); ++k) {
+                const double line = c0 + c1 * f[k];
+                positive &= line > 0;
+                mw[k] = base[k] * (T[k] / line) * (T[k] / line);
+            }
+            if (!positive) break;
+            const double prev0 = c0, prev1 = c1;
+            gsl_fit_wlinear(f.data(), 1, mw.data(), 1, T.data(), 1, f.size(), &c0, &c1, &cov00, &cov01, &cov11,
+                            &chisq);
+            if (std::fabs(c0 - prev0) <= 1e-12 * std::fabs(c0) && std::fabs(c1 - prev1) <= 1e-12 * (std::fabs(c1) + std::fabs(c0)))
+                break;
+        }
+    }
     // The covariance is the one of the given errors (not rescaled by chi^2/dof):
     // the T_err are jackknife errors, and chi^2 tests the straight line instead.
     row.Teff = c0;
@@ -104,6 +123,7 @@ TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapO
     out.header.add("extrap.max_rel_error", opt.max_rel_error);
     out.header.add("extrap.min_p_value", opt.min_p_value);
     out.header.add("extrap.drop_flagged", opt.drop_flagged ? "1" : "0");
+    out.header.add("extrap.weights", opt.model_weights ? "line" : "data");
     out.rows = extrapolate(points, opt);
     return out;
 }

@@ -25,6 +25,9 @@ struct ExtrapOptions {
     double max_rel_error = 0.5;  // large_error above this |Teff_err / Teff|
     double min_p_value = 1e-3;   // poor_fit below this chi^2 p-value (0: never)
     bool drop_flagged = false;   // leave flagged cells out of the output
+    // Weights from the fitted line rather than from each point (see
+    // fit_cell); false: the plain weights 1/T_err^2.
+    bool model_weights = true;
 };
 
 // One row of the teff table.
@@ -37,6 +40,13 @@ struct TeffRow {
 
 // The weighted fit of one cell through all of `points` that are usable();
 // fewer than two distinct forces gives nan values and too_few_forces.
+//
+// With model_weights (the default) the error of each point is taken at the
+// fitted line: sigma_i * T_line(f_i) / T_i, iterated to the fixed point. The
+// error of a T is proportional to T itself (it is a ratio, T ~ 1/J_perp), so
+// plain 1/sigma_i^2 weights favour the points that fluctuated low and bias
+// Teff downwards (measured with walkers of known T: -20 % at 20 % errors per
+// point, `make -f Makefile.pipeline validate`); weights from the line do not.
 TeffRow fit_cell(int i, int j, const std::vector<TempsRecord>& points, const ExtrapOptions& opt);
 
 // fit_cell for every cell that has at least one row in `points`, ordered by

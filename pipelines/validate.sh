@@ -38,7 +38,7 @@ rm -f "$w"/*.counts "$w/log"
 mv "$w/rows.tsv" "$out/validate.tsv"
 
 awk -F'\t' 'NR > 1 && $8 == "ok" { n++; s += $7; ss += $7 * $7; a = ($7 < 0 ? -$7 : $7); if (a > 3) out3++
-                                    nT[$1]++; wT[$1] += 1 / ($6 * $6); sT[$1] += $5 / ($6 * $6) }
+                                    nT[$1]++; sT[$1] += $5; qT[$1] += $5 * $5 }
     NR > 1 && $8 != "ok" { bad++ }
     END {
         mean = s / n; sd = sqrt((ss - n * mean * mean) / (n - 1))
@@ -47,8 +47,10 @@ awk -F'\t' 'NR > 1 && $8 == "ok" { n++; s += $7; ss += $7 * $7; a = ($7 < 0 ? -$
         print "cells the hops along the force follow p exp(+-f l / 2T), so the chain must give back T"
         print "(up to the curvature of T(f) = (f l/2)/sinh(f l/2T), below 1 % at these forces)."
         print "Every row of `validate.tsv` is one cell of one replica; pull = (Teff - T) / Teff_err.\n"
-        printf "| T exact | fits | weighted mean Teff | its error |\n| --- | --- | --- | --- |\n"
-        for (T in nT) printf "| %s | %d | %.4g | %.2g |\n", T, nT[T], sT[T] / wT[T], 1 / sqrt(wT[T])
+        # Plain means: 1/err^2 weights would favour the fits that fluctuated low.
+        printf "| T exact | fits | mean Teff | its error (s/sqrt(n)) |\n| --- | --- | --- | --- |\n"
+        for (T in nT) { m = sT[T] / nT[T]; v = nT[T] > 1 ? (qT[T] - nT[T] * m * m) / (nT[T] - 1) : 0
+                        printf "| %s | %d | %.4g | %.2g |\n", T, nT[T], m, sqrt(v / nT[T]) }
         printf "\nPulls: %d fits, mean %.3f, standard deviation %.3f, %d beyond 3 sigma; %d fits flagged.\n", n, mean, sd, out3, bad
         verdict = (sd > 0.75 && sd < 1.33 && (mean < 0 ? -mean : mean) < 3 / sqrt(n) + 0.1) ? "honest" : "NOT honest"
         printf "\n**Conclusion:** the error bars are %s: the pulls have mean %.2f (expected 0 +- %.2f) and\n", verdict, mean, 1 / sqrt(n)

@@ -28,11 +28,14 @@ int main(int argc, char** argv) {
             "min-p-value", po::value(&opt.min_p_value)->default_value(opt.min_p_value),
             "flag poor_fit when the chi^2 probability of the line is below this (0: never)")(
             "drop-flagged", po::bool_switch(&opt.drop_flagged),
-            "leave cells whose flag is not 'ok' out of the output");
+            "leave cells whose flag is not 'ok' out of the output")(
+            "data-weights", po::bool_switch(),
+            "plain weights 1/T_err^2 instead of the errors taken at the fitted line (docs/analysis.md)");
         po::options_description hidden;
         hidden.add_options()("temps", po::value(&inputs));
         po::variables_map vm;
         if (!vt::parse_options(argc, argv, visible, hidden, {"temps", -1}, vm)) return 0;
+        opt.model_weights = !vm["data-weights"].as<bool>();
 
         vt::TeffTable table = vt::extrapolate_files(inputs, opt);
         table.header.add_provenance("extrap", vt::command_line(argc, argv));

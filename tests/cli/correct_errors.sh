@@ -43,7 +43,7 @@ sed 's/^# gravity 98/# gravity 9.8/' "$FLOW" > "$tmp/g.flow"
 expect_fail "'gravity' is '98' in $TEFF but '9.8' in $tmp/g.flow" --flow "$tmp/g.flow" "$TEFF"
 # A teff cell the flow table does not have.
 grep -v -P '^3\t3\t' "$FLOW" > "$tmp/hole.flow"
-expect_fail "extrap-golden.teff:20: cell (3,3) is not in the flow table $tmp/hole.flow" --flow "$tmp/hole.flow" "$TEFF"
+expect_fail "extrap-golden.teff:21: cell (3,3) is not in the flow table $tmp/hole.flow" --flow "$tmp/hole.flow" "$TEFF"
 # Bad flow rows: read by the flow table's one reader.
 sed 's/^3\t3\t1000\t/6\t3\t1000\t/' "$FLOW" > "$tmp/outside.flow"
 expect_fail "outside.flow:26: column i: expected a cell index in 1..5, found 6" --flow "$tmp/outside.flow" "$TEFF"
@@ -51,9 +51,9 @@ expect_fail "outside.flow:26: column i: expected a cell index in 1..5, found 6" 
 expect_fail "dup.flow:39: cell (3,3) given twice in the flow table" --flow "$tmp/dup.flow" "$TEFF"
 # Bad rows.
 sed 's/^3\t3\t.*$/3\t3\tnan\tnan\tnan\tnan\tnan\t3\tok/' "$TEFF" > "$tmp/nan.teff"
-expect_fail "nan.teff:20: Teff is nan but the flag is 'ok'" --flow "$FLOW" "$tmp/nan.teff"
+expect_fail "nan.teff:21: Teff is nan but the flag is 'ok'" --flow "$FLOW" "$tmp/nan.teff"
 { cat "$TEFF"; grep -P '^3\t3\t' "$TEFF"; } > "$tmp/dup.teff"
-expect_fail "dup.teff:25: cell (3,3) appears twice" --flow "$FLOW" "$tmp/dup.teff"
+expect_fail "dup.teff:26: cell (3,3) appears twice" --flow "$FLOW" "$tmp/dup.teff"
 # Files and options.
 expect_fail "flow FLOW.tsv is required" "$TEFF"
 expect_fail "no teff table given" --flow "$FLOW"

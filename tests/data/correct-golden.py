@@ -5,7 +5,9 @@ fixtures, independently of the C++ code:
   extrap-f0.1.temps extrap-f0.2.temps extrap-f0.4.temps -> extrap-golden.teff
   extrap-golden.teff + correct-flow.tsv                  -> correct-golden.t0
 
-The fit uses the closed-form weighted least-squares formulas; S's error is
+The fit uses the closed-form weighted least-squares formulas, with the
+errors taken at the fitted line (sigma_i * line(f_i) / T_i, iterated to the
+fixed point: docs/analysis.md); S's error is
 propagated with central finite differences (not the analytic derivatives of
 lib/correction.cpp); the coefficient-of-variation errors with an explicit
 delete-one-cell jackknife. Run from tests/data: python3 correct-golden.py
@@ -49,6 +51,20 @@ def chi2_q(chi2, dof):
 
 
 def fit(points):
+    """points: (f, T, sigma); weighted least squares with the errors taken at the line."""
+    a, ea, b, eb, chi2 = fit_plain(points)
+    for _ in range(50):
+        if any(a + b * f <= 0 for f, T, s in points):
+            break
+        at_line = [(f, T, s * (a + b * f) / T) for f, T, s in points]
+        a0, b0 = a, b
+        a, ea, b, eb, chi2 = fit_plain(at_line)
+        if abs(a - a0) <= 1e-12 * abs(a) and abs(b - b0) <= 1e-12 * (abs(b) + abs(a)):
+            break
+    return a, ea, b, eb, chi2
+
+
+def fit_plain(points):
     """points: (f, T, sigma); the closed-form weighted least squares."""
     S = sum(1 / s**2 for f, T, s in points)
     Sx = sum(f / s**2 for f, T, s in points)
@@ -70,7 +86,7 @@ for path in temps:
         cells.setdefault((int(r["j"]), int(r["i"])), []).append(r)
 teff = {}
 out = ["# vibrotemp-teff 1"] + header0
-out += ["# extrap.max_rel_error 0.5", "# extrap.min_p_value 0.001", "# extrap.drop_flagged 0"]
+out += ["# extrap.max_rel_error 0.5", "# extrap.min_p_value 0.001", "# extrap.drop_flagged 0", "# extrap.weights line"]
 out.append("\t".join("i j Teff Teff_err slope slope_err chi2_dof n flag".split()))
 for (j, i) in sorted(cells):
     pts = [(float(r["f"]), float(r["T"]), float(r["T_err"])) for r in cells[(j, i)]

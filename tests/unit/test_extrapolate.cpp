@@ -70,7 +70,9 @@ TEST_CASE("extrap: points on an exact line give back its intercept and slope") {
 TEST_CASE("extrap: a weighted fit equals the closed-form weighted least squares") {
     auto pts = points_of(4, 6, {{{1, 3.1, 0.1}}, {{2, 3.5, 0.2}}, {{4, 4.6, 0.15}}, {{5, 4.9, 0.3}}});
     const Closed c = closed_form(pts);
-    auto r = vt::fit_cell(4, 6, pts, defaults);
+    vt::ExtrapOptions plain;
+    plain.model_weights = false;
+    auto r = vt::fit_cell(4, 6, pts, plain);
     CHECK(r.flag == "ok");
     CHECK(r.Teff == Approx(c.a).epsilon(1e-12));
     CHECK(r.slope == Approx(c.b).epsilon(1e-12));
@@ -185,4 +187,36 @@ TEST_CASE("extrap: the teff table reads back what was written") {
     CHECK(back[1].flag == "too_few_forces");
     CHECK(std::isnan(back[1].Teff));
     CHECK(t.header.find("scene.cells.nx") == std::optional<std::string>("11"));
+}
+
+TEST_CASE("extrap: with errors taken at the line the fit is its own fixed point") {
+    // The default weights are 1 / (sigma_i line(f_i) / T_i)^2 with the line
+    // the fit itself: refitting with those weights, in closed form, must give
+    // the same line back, and it differs from the plain fit off an exact line.
+    auto pts = points_of(4, 6, {{{1, 3.1, 0.1}}, {{2, 3.5, 0.2}}, {{4, 4.6, 0.15}}, {{5, 4.9, 0.3}}});
+    auto r = vt::fit_cell(4, 6, pts, defaults);
+    REQUIRE(r.flag == "ok");
+    auto at_line = pts;
+    for (auto& p : at_line) p.T_err *= (r.Teff + r.slope * p.f) / p.T;
+    const Closed c = closed_form(at_line);
+    CHECK(r.Teff == Approx(c.a).epsilon(1e-10));
+    CHECK(r.slope == Approx(c.b).epsilon(1e-10));
+    CHECK(r.Teff_err == Approx(std::sqrt(c.var_a)).epsilon(1e-9));
+    CHECK(r.chi2_dof == Approx(c.chi2 / 2).epsilon(1e-8));
+    CHECK(std::fabs(r.Teff - closed_form(pts).a) > 1e-6);
+}
+
+TEST_CASE("extrap: errors proportional to T do not bias Teff low") {
+    // T(f) = 2 exactly at every force, each point off by a relative
+    // fluctuation +-20 % with error 20 % of its own value: plain weights
+    // favour the low points, weights at the line do not (symmetric pairs).
+    std::vector<TempsRecord> pts;
+    for (double f : {0.1, 0.2, 0.4, 0.5})
+        for (double d : {-0.2, 0.2}) pts.push_back(point(3, 3, f, 2 * (1 + d), 0.2 * 2 * (1 + d)));
+    vt::ExtrapOptions plain;
+    plain.model_weights = false;
+    const double biased = vt::fit_cell(3, 3, pts, plain).Teff;
+    const double fixed = vt::fit_cell(3, 3, pts, defaults).Teff;
+    CHECK(biased < 2 * 0.95);  // plain: 1/sigma^2 weights pull towards 1.6
+    CHECK(fixed == Approx(2).epsilon(0.02));
 }
