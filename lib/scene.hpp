@@ -45,7 +45,7 @@ struct Scene {
     // [run]
     int steps_per_contact = 50;
     double equilibrate = 0, duration = 0;
-    long long sample_every = 10;
+    long long sample_every = 2;  // converged within errors (docs/convergence.md)
     std::uint64_t seed = 1;
     // Abort when a disk-disk overlap reaches this fraction of the smaller
     // diameter. The paper scenes' soft contacts under their strong drive

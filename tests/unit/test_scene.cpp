@@ -90,7 +90,7 @@ TEST_CASE("scene: what a scene leaves out has its documented default", "[dem][sc
     CHECK(s.species[0].diameter == 1);
     CHECK(s.species[0].mass == 1);
     CHECK(s.steps_per_contact == 50);
-    CHECK(s.sample_every == 10);
+    CHECK(s.sample_every == 2);
     CHECK(s.seed == 1);
     CHECK(s.equilibrate == 0);
     CHECK(s.duration == 0);
