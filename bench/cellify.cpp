@@ -11,6 +11,7 @@
 #include "cli.hpp"
 #include "counts.hpp"
 #include "errors.hpp"
+#include "options.hpp"
 #include "rng.hpp"
 #include "trajectory.hpp"
 
@@ -62,12 +63,7 @@ int main(int argc, char** argv) {
             ("frames", po::value(&frames)->default_value(frames), "frames in the stream")
             ("repeat", po::value(&repeat)->default_value(repeat), "passes; the best is reported");
         po::variables_map vm;
-        po::store(po::parse_command_line(argc, argv, opts), vm);
-        if (vm.count("help")) {
-            std::cout << opts << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, opts, {}, {}, vm)) return 0;
         if (particles < 1 || frames < 2 || repeat < 1)
             throw vt::InputError("need particles >= 1, frames >= 2, repeat >= 1");
         std::vector<char> stream = make_stream(particles, frames);

@@ -23,6 +23,7 @@
 #include "dem/calibrate.hpp"
 #include "dem/engine.hpp"
 #include "errors.hpp"
+#include "options.hpp"
 #include "rng.hpp"
 #include "scene.hpp"
 #include "table.hpp"
@@ -195,12 +196,7 @@ int main(int argc, char** argv) {
             ("warmup-time", po::value(&st.warmup_time)->default_value(st.warmup_time),
              "simulated time run before the timing");
         po::variables_map vm;
-        po::store(po::parse_command_line(argc, argv, opts), vm);
-        if (vm.count("help")) {
-            std::cout << opts << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, opts, {}, {}, vm)) return 0;
         st.steps_per_contact.clear();
         std::istringstream in(spc_list);
         for (std::string w; in >> w;)

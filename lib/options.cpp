@@ -12,7 +12,7 @@ bool parse_options(int argc, char** argv, const po::options_description& visible
     po::options_description all;
     all.add(visible).add(hidden);
     po::positional_options_description pos;
-    pos.add(positional.name, positional.max_count);
+    if (positional.name) pos.add(positional.name, positional.max_count);
     po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
     if (vm.count("help")) {
         std::cout << visible << "\n" << help_note;

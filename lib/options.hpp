@@ -7,10 +7,10 @@
 namespace vt {
 
 // The hidden option the positional arguments go to, and how many it takes
-// (-1: all of them).
+// (-1: all of them); {} for a program that takes none.
 struct Positional {
-    const char* name;
-    int max_count;
+    const char* name = nullptr;
+    int max_count = 0;
 };
 
 // Parses argv into vm. With --help: prints `visible`, then `help_note` (if

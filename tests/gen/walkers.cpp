@@ -9,6 +9,7 @@
 
 #include "cli.hpp"
 #include "errors.hpp"
+#include "options.hpp"
 #include "header.hpp"
 #include "rng.hpp"
 #include "trajectory.hpp"
@@ -132,12 +133,7 @@ int main(int argc, char** argv) {
             ("omega", po::value(&omega)->default_value(omega), "omega of the bottom's motion")
             ("format", po::value(&format)->default_value(format), "binary or text");
         po::variables_map vm;
-        po::store(po::parse_command_line(argc, argv, opts), vm);
-        if (vm.count("help")) {
-            std::cout << opts << "\n";
-            return 0;
-        }
-        po::notify(vm);
+        if (!vt::parse_options(argc, argv, opts, {}, {}, vm)) return 0;
         if (frame != "vessel" && frame != "lab") throw vt::InputError("--frame must be vessel or lab");
         if (format != "binary" && format != "text") throw vt::InputError("--format must be binary or text");
         if (m.nx < 1 || m.ny < 1 || !(m.ell > 0) || walkers < 1 || frames < 0 || !(sample_dt > 0) ||
