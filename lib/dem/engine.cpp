@@ -129,7 +129,6 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
 }
 
 void Engine::initialise(std::uint64_t seed) {
-    seed_ = seed;
     Rng rng(seed);
     const double d = 2 * max_radius_, spacing = 1.1 * d;
     const std::size_t per_row = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(scene_.width / spacing)));

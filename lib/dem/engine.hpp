@@ -102,7 +102,6 @@ private:
     // Scratch: predicted velocities and spins for the dashpots.
     std::vector<double> vpx_, vpy_, wp_;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
-    std::uint64_t seed_ = 0;
 };
 
 }  // namespace vt
