@@ -11,8 +11,23 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(VT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 add_compile_options(-Wall -Wextra)
+# float-cast-overflow is not part of GCC's "undefined": a double too large
+# for the integer it is cast to (a cell index, a count) is undefined too.
 if(VT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+
+# libFuzzer targets (fuzz/<name>.cpp -> bin/fuzz-<name>), clang only, in a
+# build of their own: cmake -S . -B build-fuzz -DVT_FUZZ=ON
+# -DCMAKE_CXX_COMPILER=clang++ (make -f Makefile.pipeline fuzz). The library
+# is instrumented for coverage, and every report of ASan or UBSan is a crash.
+option(VT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(VT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VT_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -24,6 +39,12 @@ find_package(Catch2 2 REQUIRED)
 # The library every tool links: physics, formats, statistics.
 file(GLOB VT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.cpp ${CMAKE_SOURCE_DIR}/lib/*/*.cpp)
 add_library(vibrotemp STATIC ${VT_LIB_SOURCES})
+# The engine's contact-law loop vectorises only if sqrt need not set errno
+# and the Coulomb cap's division may be computed for every lane (no FP
+# traps): nothing reads errno or FP exception flags, and the values are
+# unchanged (IEEE sqrt and division are exact, no reassociation).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/lib/dem/engine.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(vibrotemp PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vibrotemp PUBLIC Eigen3::Eigen GSL::gsl Boost::program_options)
 configure_file(${CMAKE_SOURCE_DIR}/lib/version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp)
@@ -74,3 +95,16 @@ foreach(script ${VT_CLI_TESTS})
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The fuzz targets (VT_FUZZ, above); `--target fuzzers` builds just them.
+if(VT_FUZZ)
+  file(GLOB VT_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/*.cpp)
+  foreach(src ${VT_FUZZ_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(fuzz-${name} ${src})
+    target_link_libraries(fuzz-${name} PRIVATE vibrotemp)
+    target_link_options(fuzz-${name} PRIVATE -fsanitize=fuzzer)
+    list(APPEND VT_FUZZERS fuzz-${name})
+  endforeach()
+  add_custom_target(fuzzers DEPENDS ${VT_FUZZERS})
+endif()

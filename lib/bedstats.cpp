@@ -9,6 +9,10 @@ namespace vt {
 
 namespace {
 
+// Columns x blocks accumulators (16 bytes each): a bound, so that a hostile
+// width cannot ask for an absurd allocation.
+constexpr long long max_column_blocks = 10'000'000;
+
 // Sums of a quantity and of its weight per block, for a ratio of sums.
 struct Blocked {
     std::vector<double> sum, weight;
@@ -46,8 +50,12 @@ Estimate difference(const Blocked& a, const Blocked& b) {
 
 BedStats bed_stats(TrajectoryReader& in, double width, int columns, int blocks) {
     const TrajectoryMeta& m = in.meta();
-    if (m.frames < 2) throw InputError("bedstats: the stream has fewer than 2 frames");
-    if (blocks < 1) throw InputError("bedstats: --blocks must be at least 1");
+    if (m.frames < 2) throw InputError(in.name() + ": the header announces fewer than 2 frames");
+    if (blocks < 1) throw InputError("--blocks must be at least 1");
+    if (columns < 1 || static_cast<long long>(columns) * blocks > max_column_blocks)
+        throw InputError(in.name() + ": " + std::to_string(columns) + " columns x " + std::to_string(blocks) +
+                         " blocks: expected at least 1 column and at most " + std::to_string(max_column_blocks) +
+                         " columns x blocks (see --columns and the header's width)");
     BedStats s;
     s.column_width = width / columns;
     s.blocks = blocks;
@@ -69,14 +77,15 @@ BedStats bed_stats(TrajectoryReader& in, double width, int columns, int blocks) 
     while (in.next(cur)) {
         const int b = static_cast<int>(n / per_block);
         const double dt = cur.t - prev.t;
-        if (!(dt > 0)) throw InputError("bedstats: frame times do not increase at frame " + std::to_string(n + 2));
+        if (!(dt > 0)) throw InputError(in.name() + ": frame times do not increase at frame " + std::to_string(n + 2));
         for (long long k = 0; k < m.particles; ++k) {
             const double x = prev.data[f * k], h0 = prev.data[f * k + 1] - prev.y_bottom;
             const double h1 = cur.data[f * k + 1] - cur.y_bottom;
             height.add(b, h0);
-            if (m.velocities) vx2.add(b, prev.data[f * k + 2] * prev.data[f * k + 2]);
-            int c = static_cast<int>(std::floor(x / s.column_width));
-            if (c < 0 || c >= columns) continue;
+            if (m.velocities) vx2.add(b, static_cast<double>(prev.data[f * k + 2]) * prev.data[f * k + 2]);
+            const double column = std::floor(x / s.column_width);  // compared before the cast: x may be huge
+            if (!(column >= 0 && column < columns)) continue;
+            const int c = static_cast<int>(column);
             const double vy = (h1 - h0) / dt;
             col[c].add(b, vy);
             ++s.column_samples[c];
@@ -91,6 +100,13 @@ BedStats bed_stats(TrajectoryReader& in, double width, int columns, int blocks) 
     s.vx2 = m.velocities ? vx2.estimate() : Estimate{std::nan(""), std::nan("")};
     for (const auto& c : col) s.column_vy.push_back(c.estimate());
     s.centre_minus_walls = difference(centre, walls);
+    // Finite inputs can still overflow a sum (absurd heights, times closer
+    // than the velocities allow): refuse rather than print inf.
+    std::vector<Estimate> all = s.column_vy;
+    all.insert(all.end(), {s.height, s.vx2, s.centre_minus_walls});
+    for (const Estimate& e : all)
+        if (std::isinf(e.mean) || std::isinf(e.err))
+            throw InputError(in.name() + ": the stream's values are too large to average (a sum overflows)");
     return s;
 }
 

@@ -1,8 +1,12 @@
 #include "cli.hpp"
 
+#include <algorithm>
 #include <boost/program_options/errors.hpp>
 #include <cstdio>
 #include <iostream>
+#include <csignal>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <new>
 #include <unistd.h>
 
@@ -16,6 +20,11 @@ int run_tool(const char* tool, const std::function<int()>& body) {
         std::cerr << tool << ": error: " << what << "\n";
         return code;
     };
+    // A reader that went away (dem | head) ends a tool at its next write, the
+    // way Unix filters end: quietly, by SIGPIPE. A parent that ignores SIGPIPE
+    // (some CI runners and language runtimes do) would pass that on and turn
+    // it into a write error and a message instead.
+    std::signal(SIGPIPE, SIG_DFL);
     try {
         int status = body();
         std::cout.flush();
@@ -48,15 +57,34 @@ static std::string shell_quote(const std::string& s) {
     return out + "'";
 }
 
-std::string command_line(int argc, char** argv) {
+std::string command_line(int argc, char** argv, const std::vector<std::string>& skip) {
     std::string out;
     for (int i = 0; i < argc; ++i) {
-        if (i) out += ' ';
-        out += shell_quote(argv[i]);
+        const std::string a = argv[i];
+        const auto hit = std::find_if(skip.begin(), skip.end(), [&](const std::string& name) {
+            return a == "--" + name || a.rfind("--" + name + "=", 0) == 0;
+        });
+        if (hit != skip.end()) {
+            if (a == "--" + *hit) ++i;  // its value is the next word
+            continue;
+        }
+        if (!out.empty()) out += ' ';
+        out += shell_quote(a);
     }
     return out;
 }
 
 bool stderr_is_tty() { return isatty(STDERR_FILENO) != 0; }
+
+void buffer_stream_stdout() {
+    static char buffer[1 << 20];
+    std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
+#ifdef F_SETPIPE_SZ
+    struct stat st;
+    // Best effort: above /proc/sys/fs/pipe-max-size the call fails and the
+    // pipe keeps its size, which is only slower.
+    if (fstat(STDOUT_FILENO, &st) == 0 && S_ISFIFO(st.st_mode)) (void)fcntl(STDOUT_FILENO, F_SETPIPE_SZ, 1 << 20);
+#endif
+}
 
 }  // namespace vt

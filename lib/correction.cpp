@@ -202,7 +202,16 @@ T0Table correct_files(const std::string& teff_path, const std::string& flow_path
     const FlowTable flow = read_flow_table(flow_path);
     T0Table out;
     out.rows = correct_table(teff, flow, opt);
+    const std::string sources = teff.source + " and " + flow.source;
+    for (const auto& r : out.rows) {
+        require_no_infinity(sources, r.i, r.j, t0_columns(), 2, r.numbers());
+        require_no_infinity(sources, r.i, r.j, t0_columns(), 9, std::array<double, 1>{r.S_err});
+    }
     out.summary = summarise(out.rows);
+    for (const Spread& s : {out.summary.Teff, out.summary.T0})
+        for (double v : {s.mean, s.mean_err, s.cv, s.cv_err, s.chi2_dof})
+            if (std::isinf(v))
+                throw InputError(sources + ": the summary over the cells overflows to infinity: the teff values are too large");
     out.header = teff.header;
     out.header.add("correct.min_denom_sigmas", opt.min_denom_sigmas);
     return out;
@@ -231,7 +240,7 @@ void write_t0(std::FILE* out, const Header& header, const std::vector<T0Row>& ro
     for (const auto& r : rows) {
         w.cell(static_cast<long long>(r.i));
         w.cell(static_cast<long long>(r.j));
-        for (double v : {r.Teff, r.Teff_err, r.S, r.denom, r.T0, r.T0_err}) w.cell(v);
+        for (double v : r.numbers()) w.cell(v);
         w.cell(r.flag);
         w.cell(r.S_err);
         w.end_row();

@@ -55,6 +55,8 @@ struct T0Row {
     double Teff = 0, Teff_err = 0, S = 0, denom = 0, T0 = 0, T0_err = 0;
     std::string flag;  // ok, or why T0 is nan or not to be trusted
     double S_err = 0;  // error of S and of denom (an extra, last column)
+    // The numbers of the columns Teff .. T0_err, in the table's order (S_err is after the flag).
+    std::array<double, 6> numbers() const { return {Teff, Teff_err, S, denom, T0, T0_err}; }
 };
 
 // Corrects one cell; `centre` must be the flow table's row for it. Flags, in

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "errors.hpp"
@@ -20,16 +21,16 @@ const std::vector<std::string>& counts_columns() {
 
 // ---------------------------------------------------------------- the grid
 
-// Bounds that keep a hostile header from asking for an absurd table.
-static constexpr long long max_cells_per_side = 100000, max_cells = 10'000'000;
+static void check_size(long long nx, long long ny, const std::string& where) {
+    if (!grid_size_ok(nx, ny))
+        throw InputError(where + ": grid " + std::to_string(nx) + " x " + std::to_string(ny) + " out of range (1.." +
+                         std::to_string(max_grid_side) + " cells per side, at most " + std::to_string(max_grid_cells) +
+                         " cells)");
+}
 
-static void check_grid(const Grid& g, const std::string& where) {
-    if (!(g.ell > 0) || !std::isfinite(g.ell))
-        throw InputError(where + ": cell size ell must be a finite number > 0, found " + format_double(g.ell));
-    if (g.nx < 1 || g.ny < 1 || g.nx > max_cells_per_side || g.ny > max_cells_per_side ||
-        static_cast<long long>(g.nx) * g.ny > max_cells)
-        throw InputError(where + ": grid " + std::to_string(g.nx) + " x " + std::to_string(g.ny) +
-                         " out of range (1.." + std::to_string(max_cells_per_side) + " cells per side)");
+static void check_ell(double ell, const std::string& where) {
+    if (!(ell > 0) || !std::isfinite(ell))
+        throw InputError(where + ": cell size ell must be a finite number > 0, found " + format_double(ell));
 }
 
 static bool parse_frame(const std::string& s, const std::string& where) {
@@ -50,13 +51,12 @@ Grid parse_grid(const std::string& value, const std::string& where) {
         throw InputError(where + ": grid expects 'NX NY ELL FRAME', found '" + truncate_for_message(value) + "'");
     Grid g;
     long long x = parse_int(nx, where + ": grid NX"), y = parse_int(ny, where + ": grid NY");
-    if (x < 1 || y < 1 || x > max_cells_per_side || y > max_cells_per_side)
-        throw InputError(where + ": grid " + nx + " x " + ny + " out of range");
+    check_size(x, y, where);
     g.nx = static_cast<int>(x);
     g.ny = static_cast<int>(y);
     g.ell = parse_double(ell, where + ": grid ELL");
+    check_ell(g.ell, where);
     g.vessel_frame = parse_frame(frame, where + ": grid FRAME");
-    check_grid(g, where);
     return g;
 }
 
@@ -78,13 +78,12 @@ Grid resolve_grid(const Header& h, const GridOptions& opt, const std::string& wh
         return parse_int(from_header(key, option), src + key + "'");
     };
     long long nx = side(opt.nx, "nx", "--nx"), ny = side(opt.ny, "ny", "--ny");
-    if (nx < 1 || ny < 1 || nx > max_cells_per_side || ny > max_cells_per_side)
-        throw InputError(where + ": grid " + std::to_string(nx) + " x " + std::to_string(ny) + " out of range");
+    check_size(nx, ny, where);
+    check_ell(g.ell, where);
     g.nx = static_cast<int>(nx);
     g.ny = static_cast<int>(ny);
     g.vessel_frame = opt.frame ? parse_frame(*opt.frame, "--frame")
                                : parse_frame(from_header("frame", "--frame"), src + "frame'");
-    check_grid(g, where);
     return g;
 }
 
@@ -147,7 +146,7 @@ VT_VECTOR_CLONES void locate_particles(const float* __restrict p, std::size_t co
         // tests -1 <= d <= 1 in one comparison each.
         const std::uint32_t a = static_cast<std::uint32_t>(i - s.ci[k] + 1);
         const std::uint32_t b = static_cast<std::uint32_t>(j - s.cj[k] + 1);
-        const std::uint32_t bin = (a <= 2) & (b <= 2) ? a * 3 + b : bin_skipped;
+        const std::uint32_t bin = ((a <= 2) & (b <= 2)) ? a * 3 + b : bin_skipped;
         s.slot[k] = static_cast<std::uint32_t>(s.cell[k]) * bins + bin;
         const bool in = (static_cast<std::uint32_t>(i - 1) < static_cast<std::uint32_t>(nx)) &
                         (static_cast<std::uint32_t>(j - 1) < static_cast<std::uint32_t>(ny));
@@ -249,11 +248,8 @@ static std::pair<std::size_t, std::size_t> species_range(const TrajectoryMeta& m
     throw InputError(where + ": no species '" + name + "' in the stream (it has: " + join(names, ", ") + ")");
 }
 
-Counts count_trajectory(TrajectoryReader& reader, const std::string& name, const CountOptions& opt,
-                        CountSummary& summary) {
-    const TrajectoryMeta& meta = reader.meta();
-    Counts out;
-    out.source = name;
+CountPlan plan_counts(const TrajectoryMeta& meta, const std::string& name, const CountOptions& opt) {
+    CountPlan out;
     out.grid = resolve_grid(meta.header, opt.grid, name);
     if (opt.block_frames > 0) {
         out.block_frames = opt.block_frames;
@@ -266,24 +262,37 @@ Counts count_trajectory(TrajectoryReader& reader, const std::string& name, const
         // block boundaries of the complete one.
         out.block_frames = (meta.frames - 1 + opt.blocks - 1) / opt.blocks;
     }
-    const auto [first, count] = species_range(meta, opt.species, name);
+    // The table the announced frames would fill, refused before counting.
+    const long long pairs = std::max(meta.frames - 1, 0LL);
+    const long long blocks = pairs / out.block_frames + (pairs % out.block_frames != 0);
+    if (blocks > max_count_rows / out.grid.cells())
+        throw InputError(name + ": " + std::to_string(meta.frames) + " frames in blocks of " +
+                         std::to_string(out.block_frames) + " frame pairs on " + std::to_string(out.grid.cells()) +
+                         " cells make more than " + std::to_string(max_count_rows) +
+                         " rows (blocks x cells): give fewer --blocks, a larger --block-frames or a coarser grid");
+    std::tie(out.first, out.count) = species_range(meta, opt.species, name);
+    return out;
+}
 
-    CellCounter counter(out.grid, out.block_frames, first, count, meta.fields());
-    Frame frame;
-    while (reader.next(frame)) counter.add(frame);
+Counts finish_counts(const TrajectoryReader& reader, const std::string& name, const CountOptions& opt,
+                     const CountPlan& plan, CellCounter& counter, CountSummary& summary) {
     if (counter.frames() < 2)
         throw InputError(name + ": " + std::to_string(counter.frames()) +
                          " complete frame(s); counting needs at least 2 (one frame pair)");
+    Counts out;
+    out.source = name;
+    out.grid = plan.grid;
+    out.block_frames = plan.block_frames;
     out.cells = counter.finish();
     out.blocks = counter.blocks();
 
     summary.frames = counter.frames();
-    summary.particle_frames = (counter.frames() - 1) * static_cast<long long>(count);
+    summary.particle_frames = (counter.frames() - 1) * static_cast<long long>(plan.count);
     summary.moves = counter.moves();
     summary.skipped = counter.skipped();
     summary.truncated = reader.truncated();
 
-    out.header = meta.header;
+    out.header = reader.meta().header;
     out.header.add("grid", format_grid(out.grid));
     out.header.add("blocks", std::to_string(out.blocks));
     out.header.add("block_frames", std::to_string(out.block_frames));
@@ -291,6 +300,15 @@ Counts count_trajectory(TrajectoryReader& reader, const std::string& name, const
     out.header.add("frames_read", std::to_string(counter.frames()));
     out.header.add("truncated", reader.truncated() ? "yes" : "no");
     return out;
+}
+
+Counts count_trajectory(TrajectoryReader& reader, const std::string& name, const CountOptions& opt,
+                        CountSummary& summary) {
+    const CountPlan plan = plan_counts(reader.meta(), name, opt);
+    CellCounter counter(plan.grid, plan.block_frames, plan.first, plan.count, reader.meta().fields());
+    Frame frame;
+    while (reader.next(frame)) counter.add(frame);
+    return finish_counts(reader, name, opt, plan, counter, summary);
 }
 
 // ---------------------------------------------------------------- the table
@@ -320,7 +338,11 @@ Counts read_counts(const std::string& path) {
     k.block_frames = t.header.get_int("block_frames", t.source);
     if (k.block_frames < 1) throw InputError(t.source + ": header key 'block_frames' must be >= 1");
     const long long cells = k.grid.cells();
-    if (blocks < 1 || static_cast<long long>(t.rows.size()) != blocks * cells)
+    if (blocks < 1 || blocks > max_count_rows / cells)
+        throw InputError(t.source + ": header key 'blocks': expected 1.." + std::to_string(max_count_rows / cells) +
+                         " for the " + std::to_string(cells) + " cells of the grid (at most " +
+                         std::to_string(max_count_rows) + " rows), found " + std::to_string(blocks));
+    if (static_cast<long long>(t.rows.size()) != blocks * cells)
         throw InputError(t.source + ": expected one row per block and cell (" + std::to_string(blocks) +
                          " blocks x " + std::to_string(cells) + " cells), found " +
                          std::to_string(t.rows.size()) + " rows");
@@ -333,6 +355,9 @@ Counts read_counts(const std::string& path) {
         for (std::size_t c = 0; c < 10; ++c) {
             v[c] = t.integer(r, c);
             if (v[c] < 0) throw InputError(where + ": column " + t.columns[c] + " is negative");
+            if (c >= 3 && static_cast<std::uint64_t>(v[c]) > max_count)
+                throw InputError(where + ": column " + t.columns[c] + ": " + std::to_string(v[c]) +
+                                 " is more than 2^53, the largest count einstein sums exactly");
         }
         const long long b = v[0], i = v[1], j = v[2];
         if (b >= blocks || !k.grid.inside(i, j))

@@ -22,6 +22,9 @@
 
 namespace vt {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // Transition counts of one cell over one block of frame pairs.
 struct CellCounts {
     std::uint64_t occupancy = 0, xp = 0, xm = 0, yp = 0, ym = 0, diagonal = 0, skipped = 0;
@@ -42,6 +45,13 @@ struct Counts {
 };
 
 const std::vector<std::string>& counts_columns();
+
+// Bounds of a counts table, so that neither a hostile file nor a hostile
+// trajectory header can ask for an absurd table or overflow a sum: a count
+// is at most 2^53 (einstein sums counts in double, exact up to there), and a
+// table has at most max_count_rows rows (blocks x cells).
+inline constexpr std::uint64_t max_count = std::uint64_t{1} << 53;
+inline constexpr long long max_count_rows = 10'000'000;
 
 // The grid as one header value "NX NY ELL FRAME" (key "grid"), and back.
 std::string format_grid(const Grid& g);
@@ -80,6 +90,11 @@ public:
     // over every counted pair: the sampling-interval check.
     std::uint64_t moves() const { return moves_; }
     std::uint64_t skipped() const { return skipped_; }
+    // The counts so far (finished blocks, the histogram of the current one,
+    // the cells of the last frame), to a checkpoint and back
+    // (counts_checkpoint.cpp); restore() into a counter built alike.
+    void save(CheckpointWriter& w) const;
+    void restore(const CheckpointReader& r);
 
 private:
     void flush_block();
@@ -132,6 +147,7 @@ struct CountSummary {
     long long frames = 0, particle_frames = 0;  // pairs x selected particles
     std::uint64_t moves = 0, skipped = 0;
     bool truncated = false;
+    long long resumed_frames = 0;  // of the frames, those an earlier process counted (--resume)
     // A warning when skipped moves exceed 1e-4 of the moves, else "".
     std::string warning() const;
 };
@@ -142,6 +158,32 @@ struct CountSummary {
 // `name` names the stream in messages.
 Counts count_trajectory(TrajectoryReader& reader, const std::string& name, const CountOptions& opt,
                         CountSummary& summary);
+
+// The parts of count_trajectory before and after its loop over frames:
+// what the stream's header and the options make of the count (grid, block
+// layout, selected particles), and the table of the finished counter.
+struct CountPlan {
+    Grid grid;
+    long long block_frames = 1;
+    std::size_t first = 0, count = 0;  // the selected particles
+};
+CountPlan plan_counts(const TrajectoryMeta& meta, const std::string& name, const CountOptions& opt);
+Counts finish_counts(const TrajectoryReader& reader, const std::string& name, const CountOptions& opt,
+                     const CountPlan& plan, CellCounter& counter, CountSummary& summary);
+
+// cellify --checkpoint / --resume (docs/formats/checkpoint.md).
+struct CountCheckpoints {
+    std::string path;    // write checkpoints to this file ("": none)
+    double every = 0;    // stream time between periodic checkpoints (0: none)
+    std::string resume;  // continue this checkpoint ("": none); the input is then the stream after its offset
+};
+// count_trajectory of `in` with checkpoints: periodic ones at the frames of
+// CheckpointSchedule(every, sample_dt), the frames dem checkpoints; and a
+// last one when the stream ends short of its announced frames (its upstream
+// was stopped), or when SIGINT or SIGTERM stops the count of a regular file.
+// Returns the table, or nullopt once that last checkpoint is written.
+std::optional<Counts> count_checkpointed(std::FILE* in, const std::string& name, const CountOptions& opt,
+                                         bool allow_truncated, const CountCheckpoints& ck, CountSummary& summary);
 
 void write_counts(std::FILE* out, const Counts& counts);
 // Reads and validates a counts table ("-" = standard input): the grid and

@@ -8,7 +8,9 @@
 
 #include "errors.hpp"
 #include "experiment.hpp"
+#include "io.hpp"
 #include "stats.hpp"
+#include "table_rows.hpp"
 #include "trajectory.hpp"
 
 namespace vt {
@@ -24,14 +26,30 @@ static void require_same_experiment(const Counts& first, const std::vector<Count
 
 enum { N, XP, XM, YP, YM, K };  // components of a cell's block sums
 
+// The files' names, for messages.
+static std::string names_of(const std::vector<const Counts*>& files) {
+    std::vector<std::string> names;
+    for (const Counts* f : files) names.push_back(f->source);
+    return join(names, ", ");
+}
+
 static BlockSums cell_sums(const std::vector<const Counts*>& files, int cell) {
     BlockSums s(K);
+    double occupancy = 0;
     for (const Counts* f : files)
         for (int b = 0; b < f->blocks; ++b) {
             const CellCounts& c = f->at(b, cell);
             const double v[K] = {double(c.occupancy), double(c.xp), double(c.xm), double(c.yp), double(c.ym)};
             s.add_block(v);
+            occupancy += v[N];
         }
+    // Each count is at most 2^53 (read_counts), so that sums are exact; so
+    // must their total be, which the flow table also writes as an integer.
+    if (occupancy > static_cast<double>(max_count)) {
+        const Grid& g = files.front()->grid;
+        throw InputError(names_of(files) + ": cell " + cell_name(cell % g.nx + 1, cell / g.nx + 1) +
+                         ": the occupancy summed over every block is more than 2^53");
+    }
     return s;
 }
 
@@ -108,6 +126,8 @@ std::vector<FlowRecord> compute_flow(const std::vector<Counts>& base) {
         }
         rows.push_back(r);
     }
+    const std::string names = names_of(files);
+    for (const auto& r : rows) require_no_infinity(names, r.i, r.j, flow_table_columns(), 3, r.numbers());
     return rows;
 }
 
@@ -129,7 +149,7 @@ std::map<ForceKey, std::vector<const Counts*>> forced_cells(const std::vector<Co
             if (!g.inside(fc.i, fc.j))
                 throw InputError(p.source + ": force_cell " + line + " is outside the " + std::to_string(g.nx) +
                                  " x " + std::to_string(g.ny) + " grid");
-            if (std::fabs(std::hypot(fc.ex, fc.ey) - 1) > 1e-6)
+            if (!unit_direction(fc.ex, fc.ey))
                 throw InputError(p.source + ": force_cell " + line +
                                  ": the direction (ex, ey) is not a unit vector");
             if (fc.f_over_mg < 0)
@@ -202,6 +222,10 @@ std::vector<TempsRecord> compute_temps(const std::vector<Counts>& base, const st
         }
         rows.push_back(r);
     }
+    std::vector<const Counts*> all = base_files;
+    for (const auto& p : probes) all.push_back(&p);
+    const std::string names = names_of(all);
+    for (const auto& r : rows) require_no_infinity(names, r.i, r.j, temps_table_columns(), 2, r.numbers());
     return rows;
 }
 

@@ -7,10 +7,12 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "errors.hpp"
 #include "experiment.hpp"
+#include "io.hpp"
 #include "table_rows.hpp"
 
 namespace vt {
@@ -46,7 +48,11 @@ TeffRow fit_cell(int i, int j, const std::vector<TempsRecord>& points, const Ext
                     &chisq);
     if (opt.model_weights) {
         // Fixed point of w_i = 1 / (sigma_i T_line(f_i) / T_i)^2; a line that
-        // goes through zero or below at a point keeps the plain weights.
+        // goes through zero or below at a point keeps the plain weights, and
+        // so does a fit that the model weights make degenerate (a point far
+        // off the line, found by fuzzing: the others' weights underflow and
+        // the covariance is infinite). Its chi^2 then flags it.
+        const double plain[] = {c0, c1, cov00, cov01, cov11, chisq};
         std::vector<double> base = w, mw(w.size());
         for (int iter = 0; iter < 50; ++iter) {
             bool positive = true;
@@ -62,6 +68,9 @@ TeffRow fit_cell(int i, int j, const std::vector<TempsRecord>& points, const Ext
             if (std::fabs(c0 - prev0) <= 1e-12 * std::fabs(c0) && std::fabs(c1 - prev1) <= 1e-12 * (std::fabs(c1) + std::fabs(c0)))
                 break;
         }
+        if (!(std::isfinite(c0) && std::isfinite(c1) && std::isfinite(cov00) && std::isfinite(cov11)))
+            std::tie(c0, c1, cov00, cov01, cov11, chisq) =
+                std::tie(plain[0], plain[1], plain[2], plain[3], plain[4], plain[5]);
     }
     // The covariance is the one of the given errors (not rescaled by chi^2/dof):
     // the T_err are jackknife errors, and chi^2 tests the straight line instead.
@@ -125,6 +134,8 @@ TeffTable extrapolate_files(const std::vector<std::string>& paths, const ExtrapO
     out.header.add("extrap.drop_flagged", opt.drop_flagged ? "1" : "0");
     out.header.add("extrap.weights", opt.model_weights ? "line" : "data");
     out.rows = extrapolate(points, opt);
+    const std::string names = join(paths, ", ");
+    for (const auto& r : out.rows) require_no_infinity(names, r.i, r.j, teff_columns(), 2, r.numbers());
     return out;
 }
 
@@ -139,11 +150,7 @@ void write_teff(std::FILE* out, const Header& header, const std::vector<TeffRow>
     for (const auto& r : rows) {
         w.cell(static_cast<long long>(r.i));
         w.cell(static_cast<long long>(r.j));
-        w.cell(r.Teff);
-        w.cell(r.Teff_err);
-        w.cell(r.slope);
-        w.cell(r.slope_err);
-        w.cell(r.chi2_dof);
+        for (double v : r.numbers()) w.cell(v);
         w.cell(static_cast<long long>(r.n));
         w.cell(r.flag);
         w.end_row();
@@ -170,6 +177,7 @@ std::vector<TeffRow> teff_rows(const Table& t) {
         row.slope_err = t.number(r, 5);
         row.chi2_dof = t.number(r, 6);
         row.n = static_cast<long>(t.integer(r, 7));
+        if (row.n < 0) throw InputError(where_row(t, r) + ": column n is negative");
         row.flag = flag_word(t, r, 8);
         if (std::isnan(row.Teff) && row.flag == "ok")
             throw InputError(where_row(t, r) + ": Teff is nan but the flag is 'ok'");

@@ -4,6 +4,7 @@
 // points (temps tables, one or several: temps_table.hpp), and the teff table
 // that carries the result to `correct`. Statistics and flags:
 // docs/analysis.md; the teff format: docs/formats/teff.md.
+#include <array>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -36,6 +37,8 @@ struct TeffRow {
     double Teff = 0, Teff_err = 0, slope = 0, slope_err = 0, chi2_dof = 0;
     long n = 0;        // points in the fit
     std::string flag;  // "ok", too_few_forces, nonpositive_teff, large_error, poor_fit
+    // The numbers of the columns Teff .. chi2_dof, in the table's order.
+    std::array<double, 5> numbers() const { return {Teff, Teff_err, slope, slope_err, chi2_dof}; }
 };
 
 // The weighted fit of one cell through all of `points` that are usable();

@@ -1,10 +1,13 @@
 #include "flow_table.hpp"
 
+#include <cmath>
 #include <tuple>
+#include <utility>
 
 #include "errors.hpp"
 #include "table.hpp"
 #include "table_rows.hpp"
+#include "trajectory.hpp"
 
 namespace vt {
 
@@ -21,8 +24,7 @@ void write_flow_table(std::FILE* out, const Header& header, const std::vector<Fl
         w.cell(static_cast<long long>(r.i));
         w.cell(static_cast<long long>(r.j));
         w.cell(r.occupancy);
-        for (double v : {r.Jx, r.Jx_err, r.Jy, r.Jy_err, r.Pxout, r.Pyout, r.ex, r.ey, r.Pperp, r.Pperp_err})
-            w.cell(v);
+        for (double v : r.numbers()) w.cell(v);
         w.cell(r.flag);
         w.end_row();
     }
@@ -53,10 +55,22 @@ FlowTable read_flow_table(const std::string& path) {
         FlowRecord rec;
         std::tie(rec.i, rec.j) = grid_cell(t, r, ft.grid);
         rec.occupancy = t.integer(r, 2);
-        double* v[] = {&rec.Jx, &rec.Jx_err, &rec.Jy, &rec.Jy_err, &rec.Pxout,
-                       &rec.Pyout, &rec.ex, &rec.ey, &rec.Pperp, &rec.Pperp_err};
-        for (std::size_t k = 0; k < 10; ++k) *v[k] = t.number(r, 3 + k);
+        if (rec.occupancy < 0)
+            throw InputError(where_row(t, r) + ": column occupancy is negative");
+        rec.Jx = t.number(r, 3);
+        rec.Jy = t.number(r, 5);
+        rec.ex = t.number(r, 9);
+        rec.ey = t.number(r, 10);
+        // Errors and probabilities.
+        for (auto [v, c] : {std::pair{&rec.Jx_err, 4}, {&rec.Jy_err, 6}, {&rec.Pxout, 7}, {&rec.Pyout, 8},
+                            {&rec.Pperp, 11}, {&rec.Pperp_err, 12}})
+            *v = nonnegative_or_nan(t, r, c);
+        // probe forces along e_perp: a direction is a unit vector, or unknown.
+        if (!(std::isnan(rec.ex) && std::isnan(rec.ey)) && !unit_direction(rec.ex, rec.ey))
+            throw InputError(where_row(t, r) + ": (ex, ey) = (" + t.rows[r][9] + ", " + t.rows[r][10] +
+                             ") is neither a unit vector nor nan");
         rec.flag = flag_word(t, r, 13);
+        require_finite_if_ok(t, r, rec.flag, 3, 13);
         ft.add(rec, where_row(t, r));
     }
     return ft;

@@ -3,6 +3,7 @@
 // from baseline counts, read by probe (cell -> e_perp and flag) and correct
 // (cell -> J, its errors, e_perp, flag). Its columns, record, writer and
 // reader; the one definition of the format.
+#include <array>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -22,6 +23,10 @@ struct FlowRecord {
     double Jx = nan, Jx_err = nan, Jy = nan, Jy_err = nan, Pxout = nan, Pyout = nan;
     double ex = nan, ey = nan, Pperp = nan, Pperp_err = nan;
     std::string flag;
+    // The numbers of the columns Jx .. Pperp_err, in the table's order.
+    std::array<double, 10> numbers() const {
+        return {Jx, Jx_err, Jy, Jy_err, Pxout, Pyout, ex, ey, Pperp, Pperp_err};
+    }
 };
 
 const std::vector<std::string>& flow_table_columns();

@@ -28,6 +28,14 @@ struct Grid {
     std::string frame_name() const { return vessel_frame ? "vessel" : "lab"; }
 };
 
+// Bounds on a grid, so that a hostile header or scene cannot ask for an
+// absurd table or force array: cells per side, and cells in all (the paper's
+// grid has 143). Checked on the long long values, before any narrowing.
+inline constexpr long long max_grid_side = 100000, max_grid_cells = 1000000;
+inline bool grid_size_ok(long long nx, long long ny) {
+    return nx >= 1 && ny >= 1 && nx <= max_grid_side && ny <= max_grid_side && nx * ny <= max_grid_cells;
+}
+
 // A rectangle of cells, inclusive: i_min <= i <= i_max, j_min <= j <= j_max.
 struct Region {
     int i_min = 0, i_max = -1, j_min = 0, j_max = -1;

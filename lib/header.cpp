@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "errors.hpp"
+#include "io.hpp"
 #include "version.hpp"
 
 namespace vt {
@@ -79,10 +81,10 @@ double parse_double(const std::string& s, const std::string& where) {
     errno = 0;
     double v = std::strtod(begin, &end);
     if (s.empty() || end == begin || *end != '\0')
-        throw InputError(where + ": expected a number, found '" + s + "'");
+        throw InputError(where + ": expected a number, found '" + truncate_for_message(s) + "'");
     if (errno == ERANGE && std::isinf(v))
-        throw InputError(where + ": number out of range: '" + s + "'");
-    if (std::isinf(v)) throw InputError(where + ": infinite value '" + s + "'");
+        throw InputError(where + ": number out of range: '" + truncate_for_message(s) + "'");
+    if (std::isinf(v)) throw InputError(where + ": infinite value '" + truncate_for_message(s) + "'");
     return v;
 }
 
@@ -92,9 +94,16 @@ long long parse_int(const std::string& s, const std::string& where) {
     errno = 0;
     long long v = std::strtoll(begin, &end, 10);
     if (s.empty() || end == begin || *end != '\0')
-        throw InputError(where + ": expected an integer, found '" + s + "'");
-    if (errno == ERANGE) throw InputError(where + ": integer out of range: '" + s + "'");
+        throw InputError(where + ": expected an integer, found '" + truncate_for_message(s) + "'");
+    if (errno == ERANGE) throw InputError(where + ": integer out of range: '" + truncate_for_message(s) + "'");
     return v;
+}
+
+int parse_int32(const std::string& s, const std::string& where) {
+    const long long v = parse_int(s, where);
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+        throw InputError(where + ": integer out of range: '" + truncate_for_message(s) + "'");
+    return static_cast<int>(v);
 }
 
 }  // namespace vt

@@ -44,5 +44,8 @@ std::string format_double(double v);
 // Strict parsers: the whole string must be a number; throw InputError naming `where`.
 double parse_double(const std::string& s, const std::string& where);
 long long parse_int(const std::string& s, const std::string& where);
+// parse_int for an int (a cell index): out of range is refused, never narrowed
+// (a truncated 2^32 + 3 would be 3).
+int parse_int32(const std::string& s, const std::string& where);
 
 }  // namespace vt

@@ -20,8 +20,8 @@ std::vector<std::pair<int, int>> parse_cell_list(const std::string& text) {
         const std::size_t comma = item.find(',');
         if (comma == std::string::npos)
             throw InputError("--cells: expected 'i,j i,j ...', found '" + item + "'");
-        const int i = static_cast<int>(parse_int(item.substr(0, comma), "--cells '" + item + "': i"));
-        const int j = static_cast<int>(parse_int(item.substr(comma + 1), "--cells '" + item + "': j"));
+        const int i = parse_int32(item.substr(0, comma), "--cells '" + item + "': i");
+        const int j = parse_int32(item.substr(comma + 1), "--cells '" + item + "': j");
         cells.emplace_back(i, j);
     }
     if (cells.empty()) throw InputError("--cells: no cell given (expected 'i,j i,j ...')");

@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include <boost/program_options/parsers.hpp>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -8,6 +9,7 @@
 #include <sstream>
 
 #include "errors.hpp"
+#include "trajectory.hpp"
 
 namespace po = boost::program_options;
 
@@ -28,6 +30,12 @@ const std::map<std::string, std::set<std::string>> known_keys = {
     {"run", {"steps_per_contact", "equilibrate", "duration", "sample_every", "seed", "max_overlap", "max_wall_overlap"}},
     {"cells", {"ell", "nx", "ny", "frame", "region"}},
 };
+
+constexpr std::size_t max_species = 255;
+// Bounds that keep a hostile scene from overflowing dem's 64-bit step and
+// frame counts (10^15 steps: 30 years at a million steps a second) or its
+// lattice and neighbour columns (the width in diameters of the largest disk).
+constexpr double max_run_steps = 1e15, max_width_diameters = 1e6;
 
 struct RawValue {
     std::string value;
@@ -54,8 +62,13 @@ struct RawScene {
                 throw InputError(origin + ": bad species name in '" + key + "' (letters, digits, _ and -)");
             if (!known_keys.at("species").count(k))
                 throw InputError(origin + ": unknown key '" + key + "'");
-            if (std::find(species_order.begin(), species_order.end(), sp) == species_order.end())
+            if (std::find(species_order.begin(), species_order.end(), sp) == species_order.end()) {
+                // The engine's limit, checked here so that a scene of many
+                // sections is refused before this search grows quadratic.
+                if (species_order.size() == max_species)
+                    throw InputError(origin + ": more than " + std::to_string(max_species) + " species");
                 species_order.push_back(sp);
+            }
             return;
         }
         auto it = known_keys.find(section);
@@ -223,7 +236,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
             sp.name = name;
             sp.count = raw.integer(p + "count", -1);
             if (!raw.has(p + "count")) throw InputError(path + ": missing required key '" + p + "count'");
-            require(sp.count >= 0, raw, p + "count", "a count >= 0");
+            require(sp.count >= 0 && sp.count <= max_particles, raw, p + "count",
+                    "a count from 0 to " + std::to_string(max_particles));
             sp.diameter = raw.number(p + "diameter", 1);
             sp.mass = raw.number(p + "mass", 1);
             require(sp.diameter > 0, raw, p + "diameter", "a diameter > 0");
@@ -243,9 +257,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
         sp.law = read_law(raw, "contact.", sp.mass);
         s.species.push_back(sp);
     }
-    require(s.particles() >= 1 && s.particles() <= 1'000'000, raw,
+    require(s.particles() >= 1 && s.particles() <= max_particles, raw,
             s.multi_species ? "species." + raw.species_order.front() + ".count" : "particles.count",
-            "1 to 1000000 particles in all");
+            "1 to " + std::to_string(max_particles) + " particles in all");
+    double largest = 0;
+    for (const auto& sp : s.species) largest = std::max(largest, sp.diameter);
+    require(s.width <= max_width_diameters * largest, raw, "vessel.width",
+            "a width of at most " + format_double(max_width_diameters) + " diameters of the largest disk");
 
     s.mu = raw.number("friction.mu", 0);
     require(s.mu >= 0, raw, "friction.mu", "mu >= 0 (0: frictionless)");
@@ -278,10 +296,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 
     s.grid.ell = raw.number("cells.ell", 1);
     require(s.grid.ell > 0, raw, "cells.ell", "a cell size > 0");
-    s.grid.nx = static_cast<int>(raw.integer("cells.nx", std::lround(s.width / s.grid.ell)));
-    s.grid.ny = static_cast<int>(raw.integer("cells.ny", s.grid.nx));
-    require(s.grid.nx >= 1 && s.grid.nx <= 100000, raw, "cells.nx", "1 to 100000 cells");
-    require(s.grid.ny >= 1 && s.grid.ny <= 100000, raw, "cells.ny", "1 to 100000 cells");
+    // Checked before narrowing to int: a truncated 2^32 + 11 would be 11.
+    const long long nx = raw.integer("cells.nx", std::lround(std::min(s.width / s.grid.ell, 1e9)));
+    const long long ny = raw.integer("cells.ny", nx);
+    const std::string side = "1 to " + std::to_string(max_grid_side) + " cells";
+    require(nx >= 1 && nx <= max_grid_side, raw, "cells.nx", side + " (default: width / ell)");
+    require(ny >= 1 && ny <= max_grid_side, raw, "cells.ny", side + " (default: nx)");
+    require(grid_size_ok(nx, ny), raw, "cells.ny", "at most " + std::to_string(max_grid_cells) + " cells in all");
+    s.grid.nx = static_cast<int>(nx);
+    s.grid.ny = static_cast<int>(ny);
     std::string frame = raw.text("cells.frame", "vessel");
     require(frame == "vessel" || frame == "lab", raw, "cells.frame", "'vessel' or 'lab'");
     s.grid.vessel_frame = frame == "vessel";
@@ -314,6 +337,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
         consider(s.wall_law(a), s.species[a].mass, s.species[a].name + "-wall");
     }
     s.dt = tau / s.steps_per_contact;
+    if (!(s.dt > 0) || !std::isfinite(s.dt))
+        throw InputError(path + ": the contact laws give no usable time step (dt = " + format_double(s.dt) +
+                         ", set by " + s.stiffest + "): check k, eta, e, tc and the masses");
+    const double steps = (s.equilibrate + s.duration) / s.dt + static_cast<double>(s.sample_every);
+    if (!(steps <= max_run_steps))
+        throw InputError(path + ": (run.equilibrate + run.duration) / dt + run.sample_every = " +
+                         format_double(steps) + " steps at dt = " + format_double(s.dt) + ", more than the " +
+                         format_double(max_run_steps) + " a run may take");
     return s;
 }
 

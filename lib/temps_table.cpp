@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <tuple>
+#include <utility>
 
 #include "errors.hpp"
 #include "table.hpp"
@@ -20,7 +21,7 @@ void write_temps_table(std::FILE* out, const Header& header, const std::vector<T
     for (const auto& r : rows) {
         w.cell(static_cast<long long>(r.i));
         w.cell(static_cast<long long>(r.j));
-        for (double v : {r.f_over_mg, r.f, r.Jperp, r.Jperp_err, r.Pperp, r.T, r.T_err}) w.cell(v);
+        for (double v : r.numbers()) w.cell(v);
         w.cell(r.flag);
         w.end_row();
     }
@@ -32,12 +33,18 @@ TempsTable read_temps_table(const std::string& path) {
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
         TempsRecord rec;
         std::tie(rec.i, rec.j) = grid_cell(t, r, tt.grid);
-        double* v[] = {&rec.f_over_mg, &rec.f, &rec.Jperp, &rec.Jperp_err, &rec.Pperp, &rec.T, &rec.T_err};
-        for (std::size_t k = 0; k < 7; ++k) *v[k] = t.number(r, 2 + k);
+        rec.f_over_mg = t.number(r, 2);
+        rec.f = t.number(r, 3);
+        rec.Jperp = t.number(r, 4);
+        rec.T = t.number(r, 7);
+        // Errors and a probability.
+        for (auto [v, c] : {std::pair{&rec.Jperp_err, 5}, {&rec.Pperp, 6}, {&rec.T_err, 8}})
+            *v = nonnegative_or_nan(t, r, c);
         // einstein always knows the force; a row without one cannot be placed on T(f).
         if (!std::isfinite(rec.f))
             throw InputError(where_row(t, r) + ": column f: expected a finite force, found nan");
         rec.flag = flag_word(t, r, 9);
+        require_finite_if_ok(t, r, rec.flag, 2, 9);
         tt.rows.push_back(rec);
     }
     return tt;

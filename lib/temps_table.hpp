@@ -2,6 +2,7 @@
 // The temps table (SPEC section 5; docs/formats/temps.md): written by
 // einstein --base from baseline and probe counts, read by extrap. Its
 // columns, record, writer and reader; the one definition of the format.
+#include <array>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -20,6 +21,8 @@ struct TempsRecord {
     int i = 0, j = 0;
     double f_over_mg = nan, f = nan, Jperp = nan, Jperp_err = nan, Pperp = nan, T = nan, T_err = nan;
     std::string flag;
+    // The numbers of the columns f_over_mg .. T_err, in the table's order.
+    std::array<double, 7> numbers() const { return {f_over_mg, f, Jperp, Jperp_err, Pperp, T, T_err}; }
 };
 
 const std::vector<std::string>& temps_table_columns();

@@ -15,14 +15,15 @@ static_assert(sizeof(float) == 4 && sizeof(double) == 8, "f32/f64 expected");
 #error "the binary trajectory format is little-endian; this build assumes a little-endian host"
 #endif
 
-// Bounds that keep hostile headers from asking for absurd allocations.
-static constexpr long long max_particles = 10'000'000;
+// A header longer than this is taken for a stream without end_header.
 static constexpr long max_header_lines = 100'000;
 
 std::string format_force_cell(const ForceCell& c) {
     return std::to_string(c.i) + " " + std::to_string(c.j) + " " + format_double(c.ex) + " " +
            format_double(c.ey) + " " + format_double(c.f_over_mg);
 }
+
+bool unit_direction(double ex, double ey) { return std::fabs(std::hypot(ex, ey) - 1) <= 1e-6; }
 
 ForceCell parse_force_cell(const std::string& value, const std::string& where) {
     std::istringstream in(value);
@@ -31,8 +32,8 @@ ForceCell parse_force_cell(const std::string& value, const std::string& where) {
         throw InputError(where + ": force_cell expects 'i j ex ey f_over_mg', found '" +
                          truncate_for_message(value) + "'");
     ForceCell fc;
-    fc.i = static_cast<int>(parse_int(a, where + ": force_cell i"));
-    fc.j = static_cast<int>(parse_int(b, where + ": force_cell j"));
+    fc.i = parse_int32(a, where + ": force_cell i");
+    fc.j = parse_int32(b, where + ": force_cell j");
     fc.ex = parse_double(c, where + ": force_cell ex");
     fc.ey = parse_double(d, where + ": force_cell ey");
     fc.f_over_mg = parse_double(e, where + ": force_cell f_over_mg");
@@ -64,10 +65,18 @@ Header TrajectoryMeta::stream_keys(bool binary, long long particles,
 
 TrajectoryWriter::TrajectoryWriter(std::FILE* out, const Header& header, bool binary,
                                    long long particles, int fields)
-    : out_(out), binary_(binary), values_(static_cast<std::size_t>(particles) * fields) {
-    std::fprintf(out_, "vibrotemp-trajectory %d\n", trajectory_major);
-    for (const auto& [k, v] : header.entries()) std::fprintf(out_, "%s %s\n", k.c_str(), v.c_str());
-    std::fputs("end_header\n", out_);
+    : TrajectoryWriter(out, binary, particles, fields, StreamPosition{}) {
+    std::string text = "vibrotemp-trajectory " + std::to_string(trajectory_major) + "\n";
+    for (const auto& [k, v] : header.entries()) text += k + " " + v + "\n";
+    text += "end_header\n";
+    if (std::fwrite(text.data(), 1, text.size(), out_) != text.size())
+        throw RuntimeFailure("writing the trajectory failed");
+    bytes_ = text.size();
+}
+
+TrajectoryWriter::TrajectoryWriter(std::FILE* out, bool binary, long long particles, int fields, StreamPosition at)
+    : out_(out), binary_(binary), values_(static_cast<std::size_t>(particles) * fields), written_(at.frames),
+      bytes_(at.bytes) {
     buf_.resize(binary ? 16 + 4 * values_ : 32 * (values_ + 2));
 }
 
@@ -78,6 +87,7 @@ void TrajectoryWriter::write(double t, double y_bottom, const float* data) {
         std::memcpy(buf_.data() + 16, data, 4 * values_);
         if (std::fwrite(buf_.data(), 1, buf_.size(), out_) != buf_.size())
             throw RuntimeFailure("writing the trajectory failed");
+        bytes_ += buf_.size();
     } else {
         char* p = buf_.data();
         p += std::snprintf(p, 64, "%.17g %.17g", t, y_bottom);
@@ -86,6 +96,7 @@ void TrajectoryWriter::write(double t, double y_bottom, const float* data) {
         *p++ = '\n';
         std::size_t n = static_cast<std::size_t>(p - buf_.data());
         if (std::fwrite(buf_.data(), 1, n, out_) != n) throw RuntimeFailure("writing the trajectory failed");
+        bytes_ += n;
     }
     ++written_;
 }
@@ -97,6 +108,7 @@ TrajectoryReader::TrajectoryReader(std::FILE* in, std::string name, bool allow_t
     LineReader lines(in_, name_);
     std::string line;
     if (!lines.next(line)) throw InputError(name_ + ": empty input, expected a trajectory stream");
+    bytes_ = line.size() + 1;
     const std::string magic = "vibrotemp-trajectory";
     if (line.rfind(magic + " ", 0) != 0)
         throw InputError(lines.where() + ": not a trajectory stream: expected '" + magic +
@@ -111,6 +123,7 @@ TrajectoryReader::TrajectoryReader(std::FILE* in, std::string name, bool allow_t
     bool ended = false;
     while (lines.next(line)) {
         if (!lines.complete()) break;
+        bytes_ += line.size() + 1;
         if (line == "end_header") {
             ended = true;
             break;
@@ -126,7 +139,21 @@ TrajectoryReader::TrajectoryReader(std::FILE* in, std::string name, bool allow_t
     }
     if (!ended) throw InputError(name_ + ": header ends before 'end_header' (truncated header)");
     header_lines_ = lines.line_number();
+    interpret_header();
+}
 
+TrajectoryReader::TrajectoryReader(std::FILE* in, std::string name, Header header, StreamPosition at,
+                                   bool allow_truncated)
+    : in_(in), name_(std::move(name)), allow_truncated_(allow_truncated), read_(at.frames), bytes_(at.bytes) {
+    meta_.header = std::move(header);
+    header_lines_ = static_cast<long>(meta_.header.entries().size()) + 2;  // with the magic line and end_header
+    interpret_header();
+    if (read_ < 0 || read_ > meta_.frames)
+        throw InputError(name_ + ": resumed after frame " + std::to_string(read_) + " of a stream of " +
+                         std::to_string(meta_.frames));
+}
+
+void TrajectoryReader::interpret_header() {
     const Header& h = meta_.header;
     const std::string where = name_;
     const std::string& format = h.get("format", where);
@@ -139,7 +166,9 @@ TrajectoryReader::TrajectoryReader(std::FILE* in, std::string name, bool allow_t
         throw InputError(where + ": header key 'particles': expected 1.." + std::to_string(max_particles) +
                          ", found " + std::to_string(meta_.particles));
     meta_.frames = h.get_int("frames", where);
-    if (meta_.frames < 0) throw InputError(where + ": header key 'frames' is negative");
+    if (meta_.frames < 0 || meta_.frames > max_frames)
+        throw InputError(where + ": header key 'frames': expected 0.." + std::to_string(max_frames) + ", found " +
+                         std::to_string(meta_.frames));
     meta_.sample_dt = h.get_double("sample_dt", where);
     if (!(meta_.sample_dt > 0)) throw InputError(where + ": header key 'sample_dt' must be > 0");
     meta_.mass = h.get_double("mass", where);
@@ -204,6 +233,7 @@ bool TrajectoryReader::next(Frame& f) {
                          (finite ? " for particle " + std::to_string(k / meta_.fields() + 1) : " of t or y_bottom"));
     }
     ++read_;
+    bytes_ += meta_.binary ? raw_.size() : line_.size() + 1;
     return true;
 }
 

@@ -15,6 +15,13 @@ namespace vt {
 
 inline constexpr int trajectory_major = 1;
 
+// Bounds a reader puts on a header (docs/formats/trajectory.md), so that a
+// hostile one cannot ask for absurd buffers or overflow the tools' frame
+// arithmetic: as many particles as a scene may have, and 10^15 frames (30
+// years at a million frames a second).
+inline constexpr long long max_particles = 1'000'000;
+inline constexpr long long max_frames = 1'000'000'000'000'000;
+
 struct SpeciesInfo {
     std::string name;
     long long count = 0;
@@ -29,6 +36,9 @@ struct ForceCell {
     double ex = 0, ey = 0, f_over_mg = 0;
 };
 std::string format_force_cell(const ForceCell& c);
+// (ex, ey) is a unit vector within 1e-6, the direction of a force_cell line
+// or of the flow table's e_perp (both written to full precision).
+bool unit_direction(double ex, double ey);
 ForceCell parse_force_cell(const std::string& value, const std::string& where);
 
 // What a reader knows of a stream: the typed keys it requires, plus the
@@ -59,18 +69,31 @@ struct Frame {
     std::vector<float> data;
 };
 
+// How far a stream has got: its complete frames, and its bytes up to the
+// end of the last of them (header included). A checkpoint records it, so
+// that a resumed writer or reader continues the same stream.
+struct StreamPosition {
+    long long frames = 0;
+    std::uint64_t bytes = 0;
+};
+
 class TrajectoryWriter {
 public:
     // Writes the header at once: "vibrotemp-trajectory 1", the entries, "end_header".
     TrajectoryWriter(std::FILE* out, const Header& header, bool binary, long long particles, int fields);
+    // Continues a stream that an earlier process wrote up to `at` (dem
+    // --resume): writes nothing before the next frame.
+    TrajectoryWriter(std::FILE* out, bool binary, long long particles, int fields, StreamPosition at);
     void write(double t, double y_bottom, const float* data);
     long long frames_written() const { return written_; }
+    StreamPosition position() const { return {written_, bytes_}; }
 
 private:
     std::FILE* out_;
     bool binary_;
     std::size_t values_;
     long long written_ = 0;
+    std::uint64_t bytes_ = 0;
     std::vector<char> buf_;
 };
 
@@ -80,7 +103,13 @@ public:
     // allow_truncated, a stream that ends early yields its complete frames
     // (truncated() tells afterwards); without, it is an InputError.
     TrajectoryReader(std::FILE* in, std::string name, bool allow_truncated = false);
+    // Continues a stream whose header and frames up to `at` an earlier
+    // process read (cellify --resume): `in` holds the bytes after at.bytes.
+    TrajectoryReader(std::FILE* in, std::string name, Header header, StreamPosition at, bool allow_truncated);
     const TrajectoryMeta& meta() const { return meta_; }
+    // After the last complete frame read.
+    StreamPosition position() const { return {read_, bytes_}; }
+    const std::string& name() const { return name_; }
     // Next frame into `f` (its data resized once); false after the last one.
     bool next(Frame& f);
     long long frames_read() const { return read_; }
@@ -90,11 +119,13 @@ private:
     bool next_binary(Frame& f);
     bool next_text(Frame& f);
     bool end_early(const std::string& detail);  // false, or throws without --allow-truncated
+    void interpret_header();                    // meta_ from meta_.header
     std::FILE* in_;
     std::string name_;
     bool allow_truncated_;
     TrajectoryMeta meta_;
     long long read_ = 0;
+    std::uint64_t bytes_ = 0;
     long header_lines_ = 0;
     bool truncated_ = false;
     std::vector<char> raw_;

@@ -1,5 +1,6 @@
 // bedstats: bulk figures of a bed from its trajectory stream.
 #include <boost/program_options.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "bedstats.hpp"
@@ -29,9 +30,11 @@ int main(int argc, char** argv) {
         vt::TrajectoryReader in(file.get(), file.name(), vm["allow-truncated"].as<bool>());
         const auto w = in.meta().header.find("width");
         if (!w) throw vt::InputError(file.name() + ": the header has no 'width'; bedstats needs the vessel width");
-        const double width = vt::parse_double(*w, file.name() + ": width");
-        const int columns = vm.count("columns") ? vm["columns"].as<int>() : static_cast<int>(std::lround(width));
-        if (columns < 1) throw vt::InputError("--columns must be at least 1");
+        const double width = vt::parse_double(*w, file.name() + ": header key 'width'");
+        if (!(width > 0)) throw vt::InputError(file.name() + ": header key 'width': expected a width > 0, found " + *w);
+        // One column per unit of width; capped before the cast, bed_stats refuses what is too many.
+        const int columns =
+            vm.count("columns") ? vm["columns"].as<int>() : static_cast<int>(std::min(std::round(width), 1e9));
         const vt::BedStats s = vt::bed_stats(in, width, columns, vm["blocks"].as<int>());
         vt::Header source = in.meta().header;
         if (in.truncated()) source.add("truncated", "yes: kept " + std::to_string(in.frames_read()) + " frames");

@@ -2,6 +2,7 @@
 #include <boost/program_options.hpp>
 #include <cstdio>
 
+#include "checkpoint.hpp"
 #include "cli.hpp"
 #include "dem/simulate.hpp"
 #include "options.hpp"
@@ -21,21 +22,25 @@ int main(int argc, char** argv) {
             "describe", po::bool_switch(), "print the resolved scene (every scene.* key, derived ones too), then exit");
         vt::add_simulation_options(desc);
         po::variables_map vm;
-        if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm,
-                               "The trajectory format is described in docs/formats/trajectory.md; the scene keys "
-                               "and their defaults in docs/scenes.md.\n"))
-            return 0;
+        const std::string note = std::string("The trajectory format is described in docs/formats/trajectory.md; "
+                                             "the scene keys and their defaults in docs/scenes.md.\n") +
+                                 vt::stopping_help;
+        if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm, note.c_str())) return 0;
         const vt::SimulationRequest req = vt::simulation_request(vm);
         const vt::Scene scene = vt::load_scene(req.scene_path, req.overrides);
-        static char buffer[1 << 20];
-        std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
+        vt::buffer_stream_stdout();
         if (vm["describe"].as<bool>()) {
             const vt::Header echo = scene.echo();
             for (const auto& [k, v] : echo.entries()) std::printf("%s %s\n", k.c_str(), v.c_str());
             return 0;
         }
-        if (vm["calibrate"].as<bool>()) vt::write_calibration(scene, stdout, "dem", vt::command_line(argc, argv));
-        else vt::simulate(scene, {}, req, stdout, "dem", vt::command_line(argc, argv));
-        return 0;
+        // Checkpointing options are run control, not provenance: a stream
+        // made in stopped-and-resumed pieces has the header of one made at once.
+        const std::string command = vt::command_line(argc, argv, vt::run_control_options());
+        if (vm["calibrate"].as<bool>()) {
+            vt::write_calibration(scene, stdout, "dem", command);
+            return 0;
+        }
+        return vt::simulate(scene, {}, req, stdout, "dem", command) ? 0 : vt::exit_stopped;
     });
 }

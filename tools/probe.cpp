@@ -2,6 +2,7 @@
 #include <boost/program_options.hpp>
 #include <cstdio>
 
+#include "checkpoint.hpp"
 #include "cli.hpp"
 #include "dem/simulate.hpp"
 #include "errors.hpp"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
             "drop cells the flow table gives no direction (recorded as skipped_cell lines) instead of refusing");
         vt::add_simulation_options(desc);
         po::variables_map vm;
-        if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm)) return 0;
+        if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm, vt::stopping_help)) return 0;
         if (!vm.count("cells")) throw vt::InputError("--cells is required");
         if (!vm.count("f-over-mg")) throw vt::InputError("--f-over-mg is required");
         const vt::SimulationRequest req = vt::simulation_request(vm);
@@ -46,9 +47,8 @@ int main(int argc, char** argv) {
         const vt::ProbePlan plan = vt::forced_cells(scene, pr);
         for (const auto& [k, v] : plan.skipped.entries())
             std::fprintf(stderr, "probe: cell %s skipped: no flow direction\n", v.c_str());
-        static char buffer[1 << 20];
-        std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
-        vt::simulate(scene, plan.forced, req, stdout, "probe", vt::command_line(argc, argv), plan.skipped);
-        return 0;
+        vt::buffer_stream_stdout();
+        const std::string command = vt::command_line(argc, argv, vt::run_control_options());
+        return vt::simulate(scene, plan.forced, req, stdout, "probe", command, plan.skipped) ? 0 : vt::exit_stopped;
     });
 }

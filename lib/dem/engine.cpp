@@ -14,6 +14,7 @@ namespace detail {
 // The one-species case: every parameter is a constant the compiler folds
 // into the loop, no per-pair look-up (SPEC §3: only the physics the scene has).
 struct OneSpecies {
+    static constexpr bool uniform = true;  // one law and one reach for every pair
     double r, d, inv_m, inv_i, limit;
     NormalLaw pair_law, wall_law;
     double radius(std::size_t) const { return r; }
@@ -23,10 +24,12 @@ struct OneSpecies {
     NormalLaw wall(std::size_t) const { return wall_law; }
     double diameter(std::size_t) const { return d; }
     double pair_limit(std::size_t, std::size_t) const { return limit; }
+    double reach(std::size_t, std::size_t) const { return d; }
 };
 
 // Several species: per-disk arrays and a species-pair table.
 struct ManySpecies {
+    static constexpr bool uniform = false;
     const double *r, *inv_m, *inv_i, *k, *eta, *kw, *etaw;
     const std::uint8_t* sp;
     std::size_t ns;
@@ -41,6 +44,7 @@ struct ManySpecies {
     NormalLaw wall(std::size_t i) const { return {kw[sp[i]], etaw[sp[i]]}; }
     double diameter(std::size_t i) const { return 2 * r[i]; }
     double pair_limit(std::size_t i, std::size_t j) const { return max_overlap * 2 * std::min(r[i], r[j]); }
+    double reach(std::size_t i, std::size_t j) const { return r[i] + r[j]; }
 };
 
 }  // namespace detail
@@ -53,7 +57,7 @@ namespace {
 // Disks further than this above the bottom (no lid) have left the vessel.
 constexpr double escape_height_diameters = 1000;
 // Verlet skin, in units of the largest diameter.
-constexpr double skin_diameters = 0.5;
+constexpr double default_skin_diameters = 0.5;
 
 // The contact evaluator shared by disk-disk and disk-wall contacts (sign
 // conventions in laws.hpp). dv*: relative velocity j - i, predicted (p) and
@@ -76,6 +80,28 @@ inline void contact(double delta, double nx, double ny, double dvxp, double dvyp
         (void)dvxh, (void)dvyh, (void)spinp, (void)spinh, (void)coulomb, (void)xi_dt, (void)xi;
         ft = 0;
     }
+}
+
+// The integrator's sweeps over disks, one component at a time; restrict
+// parameters (which GCC honours, unlike restrict locals) let them vectorise
+// without run-time alias checks.
+void kick_drift_predict(std::size_t n, double h, double dt, double* __restrict x, double* __restrict v,
+                        const double* __restrict a, double* __restrict predicted) {
+    for (std::size_t k = 0; k < n; ++k) {
+        v[k] += h * a[k];
+        x[k] += dt * v[k];
+        predicted[k] = v[k] + h * a[k];
+    }
+}
+void kick_predict(std::size_t n, double h, double* __restrict v, const double* __restrict a,
+                  double* __restrict predicted) {
+    for (std::size_t k = 0; k < n; ++k) {
+        v[k] += h * a[k];
+        predicted[k] = v[k] + h * a[k];
+    }
+}
+void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
+    for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
 }
 
 std::string describe(double v) {
@@ -124,7 +150,7 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
         cell_force_[2 * grid.index(fc.i, fc.j)] += f * fc.ex;
         cell_force_[2 * grid.index(fc.i, fc.j) + 1] += f * fc.ey;
     }
-    nb_.configure(n_, 2 * max_radius_, skin_diameters * 2 * max_radius_, scene_.width, scene_.friction());
+    skin_ = default_skin_diameters * 2 * max_radius_;
     initialise(scene_.seed);
 }
 
@@ -152,6 +178,14 @@ void Engine::initialise(std::uint64_t seed) {
     if (!std::isnan(scene_.lid) && n_ > 0 && s_.y.back() + max_radius_ > bottom() + scene_.lid)
         throw InputError(scene_.source + ": the disks do not fit under the lid (vessel.lid = " +
                          describe(scene_.lid) + ")");
+    // The top row of the lattice must start inside the vessel, or check_state
+    // would call a disk that has not moved yet "left the vessel".
+    const double rows = std::ceil(static_cast<double>(n_) / static_cast<double>(per_row));
+    if (std::isnan(scene_.lid) && rows * spacing > escape_height_diameters * d)
+        throw InputError(scene_.source + ": " + std::to_string(n_) + " disks in " + describe(rows) +
+                         " rows of the initial lattice reach beyond " + describe(escape_height_diameters) +
+                         " diameters above the bottom, where a disk counts as having left the vessel "
+                         "(widen vessel.width or use fewer particles)");
     prepare();
 }
 
@@ -173,15 +207,60 @@ void Engine::prepare() {
         std::fill(s_.xi_bottom.begin(), s_.xi_bottom.end(), 0);
         std::fill(s_.xi_lid.begin(), s_.xi_lid.end(), 0);
     }
-    nb_.configure(n_, 2 * max_radius_, skin_diameters * 2 * max_radius_, scene_.width, scene_.friction());
+    configure_neighbours();
     std::copy(s_.vx.begin(), s_.vx.end(), vpx_.begin());
     std::copy(s_.vy.begin(), s_.vy.end(), vpy_.begin());
     if (scene_.friction()) std::copy(s_.w.begin(), s_.w.end(), wp_.begin());
     check_state();
     std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
     if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
+    find_near_walls();
     xi_dt_ = 0;  // the initial forces do not advance the springs
     dispatch_forces();
+}
+
+void Engine::configure_neighbours() {
+    nb_.configure(n_, 2 * max_radius_, skin_, scene_.width, scene_.friction());
+    // The bottom moves at most A omega dt per step: rebuild before it can
+    // have moved skin/2 (find_near_walls).
+    const double steps = skin_ / 2 / (std::fabs(scene_.amplitude * scene_.omega) * scene_.dt);
+    bottom_steps_ = steps < 1e15 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(steps)) : INT64_MAX;
+}
+
+void Engine::set_skin(double diameters) {
+    if (!(diameters > 0 && diameters < 100)) throw InputError("neighbour-list skin must be in (0, 100) diameters");
+    skin_ = diameters * 2 * max_radius_;
+    configure_neighbours();
+    const std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
+    if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
+    find_near_walls();
+}
+
+void Engine::find_near_walls() {
+    // A disk's gap to a wall changes by at most skin between builds: the
+    // disk moves at most skin/2 (the list's criterion), the bottom and lid
+    // at most skin/2 (bottom_steps_), the side walls not at all across.
+    steps_since_build_ = 0;
+    const double yb = bottom(), lid = scene_.lid, skin = skin_;
+    for (auto& near : near_wall_) near.clear();
+    for (std::size_t k = 0; k < n_; ++k) {
+        const double r = radius_[k];
+        const double gap[4] = {s_.x[k] - r, scene_.width - s_.x[k] - r, s_.y[k] - r - yb,
+                               std::isnan(lid) ? skin : yb + lid - s_.y[k] - r};
+        for (int w = 0; w < 4; ++w)
+            if (!(gap[w] >= skin)) near_wall_[w].push_back(static_cast<std::uint32_t>(k));
+    }
+    if (scene_.friction()) {  // the springs of disks far from a wall are released
+        std::vector<double>* xis[4] = {&s_.xi_left, &s_.xi_right, &s_.xi_bottom, &s_.xi_lid};
+        for (int w = 0; w < 4; ++w) {
+            const std::vector<std::uint32_t>& near = near_wall_[w];  // ascending
+            std::size_t q = 0;
+            for (std::size_t k = 0; k < n_; ++k) {
+                if (q < near.size() && near[q] == k) ++q;
+                else (*xis[w])[k] = 0;
+            }
+        }
+    }
 }
 
 void Engine::fail(std::size_t k, const std::string& what) const {
@@ -266,53 +345,94 @@ template <class S, bool Friction, bool Forcing>
 void Engine::run_impl(const S& sp, std::int64_t steps) {
     const std::size_t n = n_;
     const double dt = scene_.dt, h = dt / 2;
-    double* __restrict x = s_.x.data();
-    double* __restrict y = s_.y.data();
-    double* __restrict vx = s_.vx.data();
-    double* __restrict vy = s_.vy.data();
-    double* __restrict ax = s_.ax.data();
-    double* __restrict ay = s_.ay.data();
-    double* __restrict px = vpx_.data();
-    double* __restrict py = vpy_.data();
+    double *x = s_.x.data(), *y = s_.y.data(), *vx = s_.vx.data(), *vy = s_.vy.data();
+    double *ax = s_.ax.data(), *ay = s_.ay.data(), *px = vpx_.data(), *py = vpy_.data();
     xi_dt_ = dt;
     for (std::int64_t step = 0; step < steps; ++step) {
         // Kick and drift; the predicted end-of-step velocity v + a dt feeds
         // the dashpots (second order, where the half-step velocity is first).
-        for (std::size_t k = 0; k < n; ++k) {
-            vx[k] += h * ax[k];
-            vy[k] += h * ay[k];
-            x[k] += dt * vx[k];
-            y[k] += dt * vy[k];
-            px[k] = vx[k] + h * ax[k];
-            py[k] = vy[k] + h * ay[k];
-        }
-        if constexpr (Friction) {
-            double* __restrict w = s_.w.data();
-            double* __restrict al = s_.alpha.data();
-            double* __restrict wp = wp_.data();
-            for (std::size_t k = 0; k < n; ++k) {
-                w[k] += h * al[k];
-                wp[k] = w[k] + h * al[k];
-            }
-        }
+        kick_drift_predict(n, h, dt, x, vx, ax, px);
+        kick_drift_predict(n, h, dt, y, vy, ay, py);
+        if constexpr (Friction) kick_predict(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
         const std::int64_t before = nb_.builds();
-        const std::size_t bad = nb_.update(x, y);
+        const std::size_t bad = ++steps_since_build_ >= bottom_steps_ ? nb_.build(x, y) : nb_.update(x, y);
         if (bad != Neighbours::all_finite) fail(bad, "non-finite position (NaN): the integration blew up");
-        if (nb_.builds() != before) check_state();
+        if (nb_.builds() != before) {
+            check_state();
+            find_near_walls();
+        }
         compute_forces<S, Friction, Forcing>(sp);
-        for (std::size_t k = 0; k < n; ++k) {
-            vx[k] += h * ax[k];
-            vy[k] += h * ay[k];
-        }
-        if constexpr (Friction) {
-            double* __restrict w = s_.w.data();
-            const double* __restrict al = s_.alpha.data();
-            for (std::size_t k = 0; k < n; ++k) w[k] += h * al[k];
-        }
+        kick(n, h, vx, ax);
+        kick(n, h, vy, ay);
+        if constexpr (Friction) kick(n, h, s_.w.data(), s_.alpha.data());
     }
     stats_.rebuilds = nb_.builds();
+}
+
+// Disk-disk contacts in two passes: first the listed pairs that touch,
+// compacted without a branch (which pairs touch is data-dependent, a third
+// of the list at the paper's density, and a branch on it mispredicts), then
+// the contact law over those alone.
+template <class S, bool Friction>
+void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
+                         double& worst) {
+    const std::uint32_t* __restrict first = nb_.first();
+    const std::uint32_t* __restrict second = nb_.second();
+    double* __restrict xi = Friction ? nb_.xi() : nullptr;
+    const std::size_t pairs = nb_.pairs();
+    if (touching_.size() < pairs) touching_.resize(pairs);
+    std::uint32_t* __restrict touching = touching_.data();
+    const double* __restrict x = s_.x.data();
+    const double* __restrict y = s_.y.data();
+
+    // `!(d2 >= reach^2)` so that a NaN distance counts as touching and
+    // reaches the checks, as a NaN position must.
+    std::size_t m = 0;
+    for (std::size_t p = 0; p < pairs; ++p) {
+        const std::uint32_t i = first[p], j = second[p];
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double reach = sp.reach(i, j);
+        const bool touches = !(dx * dx + dy * dy >= reach * reach);
+        touching[m] = static_cast<std::uint32_t>(p);
+        m += touches;
+        if constexpr (Friction) xi[p] = select(touches, xi[p], 0.0);  // a contact that ended releases its spring
+    }
+
+    const double* __restrict vx = s_.vx.data();  // half-step velocities
+    const double* __restrict vy = s_.vy.data();
+    const double* __restrict px = vpx_.data();   // predicted velocities
+    const double* __restrict py = vpy_.data();
+    const double* __restrict w = Friction ? s_.w.data() : nullptr;
+    const double* __restrict wp = Friction ? wp_.data() : nullptr;
+    const CoulombLaw ratios{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // scaled per law
+    const double xi_dt = xi_dt_;
+    for (std::size_t q = 0; q < m; ++q) {
+        const std::uint32_t p = touching[q], i = first[p], j = second[p];
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double dist = std::sqrt(dx * dx + dy * dy), inv = 1 / dist;
+        const double nx = dx * inv, ny = dy * inv, delta = sp.reach(i, j) - dist;
+        if (delta >= sp.pair_limit(i, j)) report_overlap(i, j, delta);  // >=: coinciding centres have no normal
+        const NormalLaw law = sp.pair(i, j);
+        double cfx, cfy, ft;
+        if constexpr (Friction) {
+            const CoulombLaw cl{ratios.kt * law.k, ratios.etat * law.eta, ratios.mu};
+            const double ri = sp.radius(i), rj = sp.radius(j);
+            contact<true>(delta, nx, ny, px[j] - px[i], py[j] - py[i], wp[i] * ri + wp[j] * rj, vx[j] - vx[i],
+                          vy[j] - vy[i], w[i] * ri + w[j] * rj, law, cl, xi_dt, &xi[p], cfx, cfy, ft);
+            tq[i] -= ft * ri;
+            tq[j] -= ft * rj;
+        } else {
+            contact<false>(delta, nx, ny, px[j] - px[i], py[j] - py[i], 0, 0, 0, 0, law, ratios, 0, nullptr, cfx,
+                           cfy, ft);
+        }
+        fx[j] += cfx;
+        fy[j] += cfy;
+        fx[i] -= cfx;
+        fy[i] -= cfy;
+        worst = delta > worst ? delta : worst;
+    }
 }
 
 template <class S, bool Friction, bool Forcing>
@@ -337,83 +457,47 @@ void Engine::compute_forces(const S& sp) {
     std::fill(fy, fy + n, 0.0);
     if constexpr (Friction) std::fill(tq, tq + n, 0.0);
 
-    // Disk-disk contacts.
-    const std::uint32_t* __restrict first = nb_.first();
-    const std::uint32_t* __restrict second = nb_.second();
-    double* xi = Friction ? nb_.xi() : nullptr;
-    const std::size_t pairs = nb_.pairs();
-    for (std::size_t p = 0; p < pairs; ++p) {
-        const std::uint32_t i = first[p], j = second[p];
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
-        const double reach = sp.radius(i) + sp.radius(j);
-        const double d2 = dx * dx + dy * dy;
-        if (d2 >= reach * reach) {
-            if constexpr (Friction) xi[p] = 0;  // the contact has ended: the spring is released
-            continue;
-        }
-        const double dist = std::sqrt(d2), inv = 1 / dist;
-        const double nx = dx * inv, ny = dy * inv, delta = reach - dist;
-        if (delta >= sp.pair_limit(i, j)) report_overlap(i, j, delta);  // >=: coinciding centres have no normal
-        const NormalLaw law = sp.pair(i, j);
-        double cfx, cfy, ft;
-        if constexpr (Friction) {
-            const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
-            const double ri = sp.radius(i), rj = sp.radius(j);
-            contact<true>(delta, nx, ny, px[j] - px[i], py[j] - py[i], wp[i] * ri + wp[j] * rj, vx[j] - vx[i],
-                          vy[j] - vy[i], w[i] * ri + w[j] * rj, law, cl, xi_dt, &xi[p], cfx, cfy, ft);
-            tq[i] -= ft * ri;
-            tq[j] -= ft * rj;
-        } else {
-            contact<false>(delta, nx, ny, px[j] - px[i], py[j] - py[i], 0, 0, 0, 0, law, coulomb_pair, 0, nullptr,
-                           cfx, cfy, ft);
-        }
-        fx[j] += cfx;
-        fy[j] += cfy;
-        fx[i] -= cfx;
-        fy[i] -= cfy;
-        worst = delta > worst ? delta : worst;
-    }
+    pair_forces<S, Friction>(sp, fx, fy, tq, worst);
 
-    // Disk-wall contacts: the disk is "i", the wall "j" with its own velocity.
+    // Disk-wall contacts, over the disks near each wall at the last list
+    // build: the disk is "i", the wall "j" with its own velocity. One-sided
+    // walls: the overlap grows without bound past the wall, so a deep impact
+    // is pushed back however far it went. `id` names the wall in an overlap
+    // message (n + 0..3: left, right, bottom, lid).
     const double yb = bottom(), vb = bottom_velocity();
     const double side_v = scene_.side_walls_move ? vb : 0;
     const double width = scene_.width, lid = scene_.lid;
-    const bool has_lid = !std::isnan(lid);
+    auto wall = [&](std::uint32_t k, double delta, double nx, double ny, double wvy, std::vector<double>& xis,
+                    std::size_t id) {
+        if (!(delta > 0)) {
+            if constexpr (Friction) xis[k] = 0;  // not touching: the spring is released
+            return;
+        }
+        if (delta >= scene_.max_wall_overlap * sp.diameter(k)) report_overlap(k, id, delta);
+        const double r = sp.radius(k);
+        const NormalLaw law = sp.wall(k);
+        double cfx, cfy, ft;
+        if constexpr (Friction) {
+            const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
+            contact<true>(delta, nx, ny, -px[k], wvy - py[k], wp[k] * r, -vx[k], wvy - vy[k], w[k] * r, law, cl,
+                          xi_dt, &xis[k], cfx, cfy, ft);
+            tq[k] -= ft * r;
+        } else {
+            contact<false>(delta, nx, ny, -px[k], wvy - py[k], 0, 0, 0, 0, law, coulomb_pair, 0, nullptr, cfx, cfy,
+                           ft);
+        }
+        fx[k] -= cfx;
+        fy[k] -= cfy;
+        worst = delta > worst ? delta : worst;
+    };
+    for (std::uint32_t k : near_wall_[0]) wall(k, sp.radius(k) - x[k], -1, 0, side_v, s_.xi_left, n);
+    for (std::uint32_t k : near_wall_[1]) wall(k, x[k] + sp.radius(k) - width, 1, 0, side_v, s_.xi_right, n + 1);
+    for (std::uint32_t k : near_wall_[2]) wall(k, sp.radius(k) - (y[k] - yb), 0, -1, vb, s_.xi_bottom, n + 2);
+    for (std::uint32_t k : near_wall_[3]) wall(k, y[k] + sp.radius(k) - (yb + lid), 0, 1, vb, s_.xi_lid, n + 3);
+
     const double g = scene_.g;
     const Grid& grid = scene_.grid;
     for (std::size_t k = 0; k < n; ++k) {
-        const double r = sp.radius(k);
-        const NormalLaw law = sp.wall(k);
-        const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
-        // One-sided walls: the overlap grows without bound past the wall, so
-        // a deep impact is pushed back however far it went. `id` names the
-        // wall in an overlap message (n + 0..3: left, right, bottom, lid).
-        auto wall = [&](double delta, double nx, double ny, double wvy, double* xi, std::size_t id) {
-            if (delta >= scene_.max_wall_overlap * sp.diameter(k)) report_overlap(k, id, delta);
-            double cfx, cfy, ft;
-            if constexpr (Friction) {
-                contact<true>(delta, nx, ny, -px[k], wvy - py[k], wp[k] * r, -vx[k], wvy - vy[k], w[k] * r, law, cl,
-                              xi_dt, xi, cfx, cfy, ft);
-                tq[k] -= ft * r;
-            } else {
-                contact<false>(delta, nx, ny, -px[k], wvy - py[k], 0, 0, 0, 0, law, cl, 0, nullptr, cfx, cfy, ft);
-            }
-            fx[k] -= cfx;
-            fy[k] -= cfy;
-            worst = delta > worst ? delta : worst;
-        };
-        // Most disks touch no wall: four comparisons, and the tangential
-        // springs of walls not touched are released.
-        const double d_left = r - x[k], d_right = x[k] + r - width, d_bottom = r - (y[k] - yb);
-        const double d_lid = has_lid ? y[k] + r - (yb + lid) : -1;
-        if (d_left > 0) wall(d_left, -1, 0, side_v, Friction ? &s_.xi_left[k] : nullptr, n);
-        else if constexpr (Friction) s_.xi_left[k] = 0;
-        if (d_right > 0) wall(d_right, 1, 0, side_v, Friction ? &s_.xi_right[k] : nullptr, n + 1);
-        else if constexpr (Friction) s_.xi_right[k] = 0;
-        if (d_bottom > 0) wall(d_bottom, 0, -1, vb, Friction ? &s_.xi_bottom[k] : nullptr, n + 2);
-        else if constexpr (Friction) s_.xi_bottom[k] = 0;
-        if (d_lid > 0) wall(d_lid, 0, 1, vb, Friction ? &s_.xi_lid[k] : nullptr, n + 3);
-        else if constexpr (Friction) s_.xi_lid[k] = 0;
         if constexpr (Forcing) {
             long ci, cj;
             grid.cell(x[k], y[k], yb, ci, cj);

@@ -15,6 +15,9 @@
 
 namespace vt {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // Positions, velocities and accelerations, one array per component (SoA).
 struct State {
     std::vector<double> x, y, vx, vy, ax, ay;
@@ -50,6 +53,12 @@ public:
     // Computes the forces of the current state (after place()).
     void prepare();
 
+    // The Verlet skin, in diameters of the largest disk (default 0.5). The
+    // trajectory does not depend on it (neighbours.hpp); for tests and
+    // benchmarks. Call before the first run(): it drops the tangential
+    // springs of pairs (not of walls).
+    void set_skin(double diameters);
+
     // Advances `steps` steps. Throws RuntimeFailure naming the step and the
     // particle on NaN, an overlap beyond scene.max_overlap, or a disk
     // leaving the vessel.
@@ -64,6 +73,14 @@ public:
     double energy() const;
     // Checks every disk is finite and inside the vessel; throws otherwise.
     void check_state() const;
+
+    // Everything the next step depends on (State, RunStats, the neighbour
+    // list), to a checkpoint and back, so that a restored engine continues
+    // bit for bit (lib/dem/checkpoint.cpp, docs/formats/checkpoint.md; state
+    // added to the engine must be added there). restore() expects an engine
+    // built from the same scene and forces.
+    void save(CheckpointWriter& w) const;
+    void restore(const CheckpointReader& r);
 
     const State& state() const { return s_; }
     const Scene& scene() const { return scene_; }
@@ -81,7 +98,11 @@ private:
     void run_impl(const S& sp, std::int64_t steps);
     template <class S, bool Friction, bool Forcing>
     void compute_forces(const S& sp);
+    template <class S, bool Friction>
+    void pair_forces(const S& sp, double* fx, double* fy, double* tq, double& worst);
     void dispatch_forces();
+    void find_near_walls();
+    void configure_neighbours();
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
     void report_overlap(std::size_t i, std::size_t j, double delta) const;
 
@@ -101,7 +122,15 @@ private:
     std::vector<double> cell_force_;
     // Scratch: predicted velocities and spins for the dashpots.
     std::vector<double> vpx_, vpy_, wp_;
+    // Scratch of pair_forces: the listed pairs that touch.
+    std::vector<std::uint32_t> touching_;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
+    // Disks near the left, right, bottom and lid walls at the last list
+    // build, the steps since, and the most steps before the bottom could
+    // have moved half the skin.
+    std::vector<std::uint32_t> near_wall_[4];
+    std::int64_t steps_since_build_ = 0, bottom_steps_ = 0;
+    double skin_ = 0;  // Verlet skin (length)
 };
 
 }  // namespace vt

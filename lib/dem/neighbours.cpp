@@ -19,31 +19,46 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
     for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
     column_of_.assign(n, 0);
     column_start_.assign(columns_ + 1, 0);
+    start_.assign(n + 1, 0);
     // A disk has at most ~6 near neighbours at contact; reserve for a
     // generous skin so that the step loop does not allocate.
-    first_.reserve(12 * n);
-    second_.reserve(12 * n);
+    xs_.assign(n, 0);
+    ys_.assign(n, 0);
+    for (auto* v : {&first_, &second_, &sorted_first_, &sorted_second_}) {
+        v->clear();
+        v->reserve(12 * n);
+    }
+    swept_first_.assign(12 * n, 0);
+    swept_second_.assign(12 * n, 0);
+    xi_.clear();
     if (history_) {
         xi_.reserve(12 * n);
-        old_start_.assign(n + 1, 0);
-        old_partner_.reserve(12 * n);
+        old_first_.reserve(12 * n);
+        old_second_.reserve(12 * n);
         old_xi_.reserve(12 * n);
     }
-    first_.clear();
-    second_.clear();
-    xi_.clear();
 }
 
-std::size_t Neighbours::update(const double* x, const double* y) {
-    // Counts the disks that moved more than skin/2; `!(a <= b)` so that a
-    // NaN position counts too and forces the build that reports it. (A
-    // running std::max would drop the NaN: max(worst, NaN) is worst.)
+namespace {
+
+// The disks that moved more than sqrt(limit2); `!(a <= b)` so that a NaN
+// position counts too and forces the build that reports it. (A running
+// std::max would drop the NaN: max(worst, NaN) is worst.) Restrict
+// parameters so that it vectorises.
+std::size_t count_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
+                        const double* __restrict x0, const double* __restrict y0, double limit2) {
     std::size_t moved = 0;
-    for (std::size_t k = 0; k < n_; ++k) {
-        const double dx = x[k] - x0_[k], dy = y[k] - y0_[k];
-        moved += !(dx * dx + dy * dy <= half_skin2_);
+    for (std::size_t k = 0; k < n; ++k) {
+        const double dx = x[k] - x0[k], dy = y[k] - y0[k];
+        moved += !(dx * dx + dy * dy <= limit2);
     }
-    if (moved > 0 || builds_ == 0) return build(x, y);
+    return moved;
+}
+
+}  // namespace
+
+std::size_t Neighbours::update(const double* x, const double* y) {
+    if (builds_ == 0 || count_moved(n_, x, y, x0_.data(), y0_.data(), half_skin2_) > 0) return build(x, y);
     return all_finite;
 }
 
@@ -71,74 +86,94 @@ void Neighbours::sort_into_columns(const double* x, const double* y) {
     for (int c = 0; c < columns_; ++c) column_start_[c + 1] += column_start_[c];
 }
 
-void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same,
-                           const double* x, const double* y) {
+void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same) {
     const double r2 = reach_ * reach_;
-    std::size_t lo = b0;
+    std::size_t lo = b0, m = swept_;
     for (std::size_t a = a0; a < a1; ++a) {
         const std::uint32_t i = order_[a];
-        const double ylo = y[i] - reach_, yhi = y[i] + reach_;
+        const double xi = xs_[a], yi = ys_[a], yhi = yi + reach_;
+        if (!same)
+            while (lo < b1 && ys_[lo] < yi - reach_) ++lo;
         std::size_t b = same ? a + 1 : lo;
-        if (!same) {
-            while (lo < b1 && y[order_[lo]] < ylo) ++lo;
-            b = lo;
+        if (swept_first_.size() < m + (b1 - b)) {  // room for every candidate, so that the loop need not check
+            swept_first_.resize(2 * (m + (b1 - b)));
+            swept_second_.resize(2 * (m + (b1 - b)));
         }
-        for (; b < b1 && y[order_[b]] < yhi; ++b) {
+        std::uint32_t* __restrict sf = swept_first_.data();
+        std::uint32_t* __restrict ss = swept_second_.data();
+        // Every candidate is written and kept by advancing m: whether a
+        // candidate is in reach is a coin toss the branch predictor loses.
+        for (; b < b1 && ys_[b] < yhi; ++b) {
             const std::uint32_t j = order_[b];
-            const double dx = x[j] - x[i], dy = y[j] - y[i];
-            if (dx * dx + dy * dy < r2) {
-                first_.push_back(std::min(i, j));
-                second_.push_back(std::max(i, j));
-            }
+            const double dx = xs_[b] - xi, dy = ys_[b] - yi;
+            const std::uint32_t lo_ij = i ^ ((i ^ j) & -std::uint32_t{j < i});  // min and max without a branch
+            sf[m] = lo_ij;
+            ss[m] = lo_ij ^ i ^ j;
+            m += dx * dx + dy * dy < r2;
         }
     }
+    swept_ = m;
+}
+
+void Neighbours::sort_pairs() {
+    // Canonical (first, second) order by two stable counting sorts, by
+    // second then by first: O(N + pairs) and no data-dependent branch.
+    const std::size_t m = swept_;
+    auto counting_sort = [&](const std::uint32_t* key, const std::uint32_t* other, std::uint32_t* key_out,
+                             std::uint32_t* other_out) {
+        std::fill(start_.begin(), start_.end(), 0);
+        for (std::size_t p = 0; p < m; ++p) ++start_[key[p] + 1];
+        for (std::size_t k = 0; k < n_; ++k) start_[k + 1] += start_[k];
+        for (std::size_t p = 0; p < m; ++p) {
+            const std::uint32_t slot = start_[key[p]]++;
+            key_out[slot] = key[p];
+            other_out[slot] = other[p];
+        }
+    };
+    sorted_second_.resize(m);
+    sorted_first_.resize(m);
+    counting_sort(swept_second_.data(), swept_first_.data(), sorted_second_.data(), sorted_first_.data());
+    first_.resize(m);
+    second_.resize(m);
+    counting_sort(sorted_first_.data(), sorted_second_.data(), first_.data(), second_.data());
 }
 
 void Neighbours::carry_history() {
-    // Index the old contacts with xi != 0 by their first disk (counting sort).
-    std::fill(old_start_.begin(), old_start_.end(), 0);
-    std::size_t kept = 0;
-    for (std::size_t p = 0; p < first_.size(); ++p)
-        if (xi_[p] != 0) {
-            ++old_start_[first_[p] + 1];
-            ++kept;
-        }
-    for (std::size_t k = 0; k < n_; ++k) old_start_[k + 1] += old_start_[k];
-    old_partner_.resize(kept);
-    old_xi_.resize(kept);
-    // Fill using old_start_ as cursors, then shift back.
-    for (std::size_t p = 0; p < first_.size(); ++p)
-        if (xi_[p] != 0) {
-            std::uint32_t slot = old_start_[first_[p]]++;
-            old_partner_[slot] = second_[p];
-            old_xi_[slot] = xi_[p];
-        }
-    for (std::size_t k = n_; k > 0; --k) old_start_[k] = old_start_[k - 1];
-    old_start_[0] = 0;
+    // Old and new lists are both in (first, second) order: one merge walk,
+    // advanced without a data-dependent branch.
+    const std::size_t m = first_.size(), old = old_first_.size();
+    xi_.assign(m, 0);
+    for (std::size_t p = 0, q = 0; p < m && q < old;) {
+        const std::uint64_t a = (std::uint64_t{first_[p]} << 32) | second_[p];
+        const std::uint64_t b = (std::uint64_t{old_first_[q]} << 32) | old_second_[q];
+        xi_[p] = a == b ? old_xi_[q] : xi_[p];
+        p += a <= b;
+        q += b <= a;
+    }
 }
 
 std::size_t Neighbours::build(const double* x, const double* y) {
     for (std::size_t k = 0; k < n_; ++k)
         if (!std::isfinite(x[k]) || !std::isfinite(y[k])) return k;
     ++builds_;
-    if (history_) carry_history();
-    first_.clear();
-    second_.clear();
-    sort_into_columns(x, y);
-    for (int c = 0; c < columns_; ++c) {
-        add_pairs(column_start_[c], column_start_[c + 1], column_start_[c], column_start_[c + 1], true, x, y);
-        if (c + 1 < columns_)
-            add_pairs(column_start_[c], column_start_[c + 1], column_start_[c + 1], column_start_[c + 2], false, x, y);
-    }
     if (history_) {
-        xi_.assign(first_.size(), 0);
-        for (std::size_t p = 0; p < first_.size(); ++p)
-            for (std::uint32_t q = old_start_[first_[p]]; q < old_start_[first_[p] + 1]; ++q)
-                if (old_partner_[q] == second_[p]) {
-                    xi_[p] = old_xi_[q];
-                    break;
-                }
+        first_.swap(old_first_);
+        second_.swap(old_second_);
+        xi_.swap(old_xi_);
     }
+    swept_ = 0;
+    sort_into_columns(x, y);
+    for (std::size_t a = 0; a < n_; ++a) {
+        xs_[a] = x[order_[a]];
+        ys_[a] = y[order_[a]];
+    }
+    for (int c = 0; c < columns_; ++c) {
+        add_pairs(column_start_[c], column_start_[c + 1], column_start_[c], column_start_[c + 1], true);
+        if (c + 1 < columns_)
+            add_pairs(column_start_[c], column_start_[c + 1], column_start_[c + 1], column_start_[c + 2], false);
+    }
+    sort_pairs();
+    if (history_) carry_history();
     std::copy(x, x + n_, x0_.begin());
     std::copy(y, y + n_, y0_.begin());
     return all_finite;

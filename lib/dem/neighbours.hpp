@@ -1,11 +1,21 @@
 #pragma once
 // Verlet neighbour list for disks in a vessel of fixed width: every pair
-// closer than cutoff + skin at the last build, rebuilt when some disk has
-// moved more than skin/2 since. The build sorts disks into columns of width
-// >= cutoff + skin and by height within a column (an insertion sort on the
-// previous order, nearly sorted, so O(N)), then sweeps each column against
-// itself and its right neighbour: O(N) per build, no allocation once the
-// buffers have grown to the bed's size.
+// closer than cutoff + skin at the last build. The build sorts disks into
+// columns of width >= cutoff + skin and by height within a column (an
+// insertion sort on the previous order, nearly sorted, so O(N)), sweeps each
+// column against itself and its right neighbour, then orders the pairs by
+// (first, second) with a counting sort: O(N) per build, no allocation once
+// the buffers have grown to the bed's size.
+//
+// The list is in canonical order: which pairs it holds beyond those in
+// contact depends on when it was built, but pairs out of contact add no
+// force, so the force sums, and the trajectory, do not depend on the skin or
+// on when the list was rebuilt.
+//
+// The list is rebuilt when some disk has moved more than skin/2 since the
+// last build. (Measuring displacements from the bed's mean motion, or
+// rebuilding on the sum of the two largest, saved under 5 % of the builds in
+// the paper's scene: the relative motion is violent throughout the bed.)
 //
 // With friction each pair carries its tangential displacement xi, handed
 // over to the same pair in the rebuilt list.
@@ -13,6 +23,9 @@
 #include <vector>
 
 namespace vt {
+
+class CheckpointWriter;
+class CheckpointReader;
 
 class Neighbours {
 public:
@@ -34,10 +47,16 @@ public:
     double* xi() { return xi_.data(); }
     const double* xi() const { return xi_.data(); }
 
+    // The list, its springs, the reference positions and the sort order, to
+    // a checkpoint and back (lib/dem/checkpoint.cpp); restore() after the
+    // same configure().
+    void save(CheckpointWriter& w) const;
+    void restore(const CheckpointReader& r);
+
 private:
     void sort_into_columns(const double* x, const double* y);
-    void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same,
-                   const double* x, const double* y);
+    void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same);
+    void sort_pairs();
     void carry_history();
 
     std::size_t n_ = 0;
@@ -49,10 +68,15 @@ private:
     std::vector<double> xi_;
     std::vector<double> x0_, y0_;                // positions at the last build
     std::vector<std::uint32_t> order_;           // disks sorted by (column, y)
+    std::vector<double> xs_, ys_;                // their positions in that order
     std::vector<int> column_of_;                 // column of each disk at this build
     std::vector<std::size_t> column_start_;      // ranges of order_ per column
-    // History hand-over: the pairs still in contact (xi != 0) by first disk.
-    std::vector<std::uint32_t> old_start_, old_partner_;
+    // Scratch of a build: the sweep's pairs (swept_ of them) before sorting,
+    // the counting sorts' offsets and intermediate order, and (history) the
+    // previous list.
+    std::vector<std::uint32_t> swept_first_, swept_second_, start_, sorted_first_, sorted_second_;
+    std::size_t swept_ = 0;
+    std::vector<std::uint32_t> old_first_, old_second_;
     std::vector<double> old_xi_;
 };
 

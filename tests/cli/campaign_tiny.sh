@@ -16,7 +16,7 @@ campaign() {  # OUT, then make flags
     "${mk[@]}" OUT="$out" plan > /dev/null
     "${mk[@]}" OUT="$out" "$@" "$out/report.md" > /dev/null
 }
-strip() { grep -v -e '^# command ' -e '^# program ' -e '_file ' "$1"; }  # paths and command lines differ
+same() { "$SRC/tests/support/same-campaign.sh" "$@"; }  # the tables but for paths and command lines
 
 campaign "$scratch/a" -j2
 for t in "${tables[@]}"; do [[ -s $scratch/a/$t ]] || { echo "FAIL: no $t"; exit 1; }; done
@@ -37,9 +37,7 @@ if grep -qiw inf "$scratch/a"/*.tsv; then echo "FAIL: inf in a table"; exit 1; f
 echo "campaign -j2: tables, figures and report present"
 
 campaign "$scratch/b" -j1
-for t in "${tables[@]}"; do
-    cmp -s <(strip "$scratch/a/$t") <(strip "$scratch/b/$t") || { echo "FAIL: -j1 and -j2 differ in $t"; diff <(strip "$scratch/a/$t") <(strip "$scratch/b/$t") | head; exit 1; }
-done
+same "$scratch/a" "$scratch/b" || { echo "FAIL: -j1 and -j2 differ"; exit 1; }
 echo "campaign -j1 = -j2"
 
 # Kill once the baseline and a few probe runs are done, then finish.
@@ -58,7 +56,5 @@ stamp=$(stat -c '%n %Y %i' "$scratch/c/base/"*.counts "$scratch/c/probe/"*.count
 campaign "$scratch/c" -j2
 [[ $(stat -c '%n %Y %i' $(echo "$stamp" | awk '{ print $1 }')) == "$stamp" ]] || { echo "FAIL: finished runs were redone"; exit 1; }
 [[ -z $(find "$scratch/c" -name '*.tmp') ]] || { echo "FAIL: a .tmp file was left"; exit 1; }
-for t in "${tables[@]}"; do
-    cmp -s <(strip "$scratch/a/$t") <(strip "$scratch/c/$t") || { echo "FAIL: the resumed campaign differs in $t"; exit 1; }
-done
+same "$scratch/a" "$scratch/c" || { echo "FAIL: the resumed campaign differs"; exit 1; }
 echo "campaign killed after $done_before probe runs and resumed: same tables, nothing redone"

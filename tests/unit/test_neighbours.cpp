@@ -205,3 +205,33 @@ TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[d
     }
     CHECK(found == n - 2);
 }
+
+TEST_CASE("neighbours: the trajectory does not depend on the skin", "[dem][neighbours]") {
+    // The list is in canonical (first, second) order and pairs out of
+    // contact add nothing, so the force sums, and every bit of the state,
+    // are the same whenever the list was rebuilt: a skin of 0.2, 0.5 or 1.5
+    // diameters gives the same run (thousands of rebuilds at different
+    // steps). A contact the list missed would break the identity.
+    for (const char* scene : {"uniform", "segregated"})
+        for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
+            std::vector<vt::State> runs;
+            std::vector<std::int64_t> builds;
+            for (const double skin : {0.5, 0.2, 1.5}) {
+                vt::Engine e(vt_test::paper_scene(scene, {mu}));
+                e.set_skin(skin);
+                e.run(20000);
+                runs.push_back(e.state());
+                builds.push_back(e.stats().rebuilds);
+            }
+            INFO(scene << " " << mu << ": rebuilds " << builds[0] << ", " << builds[1] << ", " << builds[2]);
+            CHECK(builds[1] > builds[0]);
+            CHECK(builds[0] > builds[2]);
+            for (std::size_t r = 1; r < runs.size(); ++r) {
+                CHECK(runs[r].x == runs[0].x);
+                CHECK(runs[r].y == runs[0].y);
+                CHECK(runs[r].vx == runs[0].vx);
+                CHECK(runs[r].vy == runs[0].vy);
+                CHECK(runs[r].w == runs[0].w);
+            }
+        }
+}
