@@ -28,9 +28,10 @@ counter=("$@")
 
 # One pipeline per run at a time: an earlier one that outlived its make (make
 # killed by SIGKILL) would write the same checkpoints and table. The lock is
-# held until the last of dem and cellify, which inherit it, has ended.
+# held until the last of dem and cellify, which inherit it, has ended; a few
+# seconds' wait lets a killed one finish dying.
 exec 9>"$ckpt.lock"
-if ! flock -n 9; then
+if ! flock -w 10 9; then
     echo "checkpointed.sh: error: $ckpt: another run of it is still going (its lock $ckpt.lock is held)" >&2
     exit 1
 fi

@@ -19,13 +19,18 @@ trap 'rm -rf "$scratch"' EXIT
 build=$(cd "$BIN/.." && pwd)
 mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES=0.5 SEED=5 BASE_DURATION=300
     CHECKPOINT_EVERY=50)
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# On a failure, what make and the baseline said, to see why.
+fail() {
+    echo "FAIL: $*" >&2
+    for f in "$scratch"/make-*.out "$scratch"/b/logs/base-r1.log; do [[ ! -e $f ]] || { echo "--- $f" >&2; cat "$f" >&2; }; done
+    exit 1
+}
 key() { sed -n "/^end_header\$/q; s/^$2 //p" "$1" 2>/dev/null || true; }
 steps() { sed -n 's/^dem: \([0-9]*\) steps .*/\1/p' "$1"; }  # the steps of each dem summary in a log
 
 a=$scratch/a b=$scratch/b
 "${mk[@]}" OUT="$a" plan >/dev/null
-"${mk[@]}" OUT="$a" -j2 "$a/t0.tsv" >/dev/null 2>&1 || fail "the uninterrupted campaign failed"
+"${mk[@]}" OUT="$a" -j2 "$a/t0.tsv" >"$scratch/make-a.out" 2>&1 || fail "the uninterrupted campaign failed"
 fresh=$(steps "$a/logs/base-r1.log")
 [[ $fresh =~ ^[0-9]+$ ]] || fail "no step count in the uninterrupted baseline's log"
 
@@ -34,7 +39,7 @@ ckpt=$b/checkpoints/base-r1
 # group, waits for a dem checkpoint beyond BYTES, signals, waits for make.
 stop_when_past() {
     local past=$1 target=$2 bytes
-    setsid "${mk[@]}" OUT="$b" -j2 "$b/t0.tsv" >/dev/null 2>&1 &
+    setsid "${mk[@]}" OUT="$b" -j2 "$b/t0.tsv" >"$scratch/make-$target.out" 2>&1 &
     local pid=$!
     local deadline=$((SECONDS + 120))
     while ((SECONDS < deadline)); do
@@ -48,8 +53,13 @@ stop_when_past() {
     [[ ! -e $b/base/r1.counts ]] || fail "stopped by SIGTERM ($target), the baseline finished anyway"
     [[ $(key "$ckpt.dem" stream_bytes) == "$(key "$ckpt.cellify" stream_bytes)" ]] ||
         fail "stopped by SIGTERM ($target): dem's and cellify's checkpoints stand at different bytes"
-    pgrep -g "$pid" >/dev/null && fail "stopped by SIGTERM ($target): processes of the campaign are still running: $(ps -o pid,stat,cmd -g "$pid")"
-    return 0
+    # make has waited for its children, and they for theirs: the group is
+    # empty, but for processes still being torn down.
+    for ((deadline = SECONDS + 5; SECONDS < deadline; )); do
+        pgrep -g "$pid" >/dev/null || return 0
+        sleep 0.1
+    done
+    fail "stopped by SIGTERM ($target): processes of the campaign are still running: $(ps -o pid,stat,cmd -g "$pid")"
 }
 
 "${mk[@]}" OUT="$b" plan >/dev/null
@@ -57,7 +67,7 @@ stop_when_past 0 group
 first=$(key "$ckpt.dem" stream_bytes)
 stop_when_past "$first" make
 second=$(key "$ckpt.dem" stream_bytes)
-"${mk[@]}" OUT="$b" -j2 "$b/t0.tsv" >/dev/null 2>&1 || fail "the resumed campaign failed: $(cat "$b/logs/base-r1.log")"
+"${mk[@]}" OUT="$b" -j2 "$b/t0.tsv" >"$scratch/make-last.out" 2>&1 || fail "the resumed campaign failed"
 
 log=$b/logs/base-r1.log
 [[ $(grep -c '^checkpointed.sh: resuming from ' "$log") == 2 ]] || fail "the baseline was not resumed twice: $(cat "$log")"
