@@ -13,8 +13,10 @@ option(VT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 add_compile_options(-Wall -Wextra)
 # float-cast-overflow is not part of GCC's "undefined": a double too large
 # for the integer it is cast to (a cell index, a count) is undefined too.
+# -g1 (line tables, no locals): the sanitizers' reports are the same, with
+# every inlined frame and its file:line, and the build takes a quarter less.
 if(VT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
@@ -39,12 +41,12 @@ find_package(Catch2 2 REQUIRED)
 # The library every tool links: physics, formats, statistics.
 file(GLOB VT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.cpp ${CMAKE_SOURCE_DIR}/lib/*/*.cpp)
 add_library(vibrotemp STATIC ${VT_LIB_SOURCES})
-# The engine's contact-law loop vectorises only if sqrt need not set errno
-# and the Coulomb cap's division may be computed for every lane (no FP
-# traps): nothing reads errno or FP exception flags, and the values are
-# unchanged (IEEE sqrt and division are exact, no reassociation).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/lib/dem/engine.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The engine's loops vectorise only if sqrt need not set errno and a
+# comparison or the Coulomb cap's division may be computed for every lane
+# (no FP traps): nothing reads errno or FP exception flags, and the values
+# are unchanged (IEEE sqrt and division are exact, no reassociation).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/lib/dem/engine.cpp ${CMAKE_SOURCE_DIR}/lib/dem/neighbours.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(vibrotemp PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vibrotemp PUBLIC Eigen3::Eigen GSL::gsl Boost::program_options)
 configure_file(${CMAKE_SOURCE_DIR}/lib/version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp)
@@ -61,20 +63,38 @@ endforeach()
 
 # Benchmarks: bench/<name>.cpp -> bin/bench-<name>; not part of the tests.
 file(GLOB VT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+# They may use the tests' helpers (tests/support, header-only).
 foreach(src ${VT_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(bench-${name} ${src})
+  target_include_directories(bench-${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_link_libraries(bench-${name} PRIVATE vibrotemp)
 endforeach()
 
 enable_testing()
-include(Catch)
 # Unit tests: every tests/unit/*.cpp in one Catch2 binary; test helpers in tests/support.
+# Catch2's own main and runner (tests/unit/main.cpp) are an object library
+# of their own, which needs nothing of ours and so compiles while the
+# library does, at -O1, and in the sanitizer build uninstrumented: it is
+# Catch2's code, not ours, and instrumented at -O2 it alone took two
+# minutes of the build (-O1: 15 s; the tests' own files stay instrumented).
 file(GLOB VT_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
-add_executable(unit-tests ${VT_UNIT_SOURCES})
+list(REMOVE_ITEM VT_UNIT_SOURCES ${CMAKE_SOURCE_DIR}/tests/unit/main.cpp)
+add_library(unit-tests-main OBJECT ${CMAKE_SOURCE_DIR}/tests/unit/main.cpp)
+target_link_libraries(unit-tests-main PRIVATE Catch2::Catch2)
+target_compile_options(unit-tests-main PRIVATE -O1 $<$<BOOL:${VT_SANITIZE}>:-fno-sanitize=all -g0>)
+add_executable(unit-tests ${VT_UNIT_SOURCES} $<TARGET_OBJECTS:unit-tests-main>)
 target_include_directories(unit-tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(unit-tests PRIVATE vibrotemp Catch2::Catch2)
-catch_discover_tests(unit-tests)
+# One CTest case per file, unit.<file> (Catch2's -# tags every test case
+# with its file, [#test_stats]), not per test case: a start of the binary
+# costs 0.15 s under the sanitizers, 97 of them a third of the unit tests'
+# time. On a failure the output names the failed cases; one alone runs as
+# bin/unit-tests "NAME".
+foreach(src ${VT_UNIT_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME unit.${name} COMMAND unit-tests "-#" "[#${name}]")
+endforeach()
 
 # Test-only generators (lattice walkers, ...): tests/gen/<name>.cpp -> bin/gen-<name>.
 file(GLOB VT_GEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/gen/*.cpp)
@@ -94,6 +114,19 @@ foreach(script ${VT_CLI_TESTS})
            COMMAND bash ${script} ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR}
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300)
+endforeach()
+# Rough seconds of the longest tests in the sanitizer build (in Release they
+# come in about the same order): ctest -j starts the costliest first and
+# packs the short ones around them, also in a fresh tree, which has no
+# Testing/Temporary/CTestCostData.txt of an earlier run yet.
+foreach(pair convergence_reduced=40 campaign_tiny=40 hostile_catalogue=30 probe_drift=27 checkpoint_pipeline=24
+             einstein_walkers=16 pipes=15 stability_validate_reduced=15 campaign_resume=14 checkpoint_resume=12)
+  string(REPLACE "=" ";" pair ${pair})
+  list(GET pair 0 name)
+  list(GET pair 1 cost)
+  if(TEST cli.${name})
+    set_tests_properties(cli.${name} PROPERTIES COST ${cost})
+  endif()
 endforeach()
 
 # The fuzz targets (VT_FUZZ, above); `--target fuzzers` builds just them.

@@ -24,8 +24,8 @@
 #include "dem/engine.hpp"
 #include "errors.hpp"
 #include "options.hpp"
-#include "rng.hpp"
 #include "scene.hpp"
+#include "support/gas.hpp"
 #include "table.hpp"
 
 namespace po = boost::program_options;
@@ -48,12 +48,13 @@ std::vector<std::string> with(std::vector<std::string> overrides, const std::str
     return overrides;
 }
 
-// The gas of tests/unit/test_conservation.cpp: 50 disks on a pitch-2 lattice
-// in a 20 x 20 box with a lid (area fraction 0.1), speed 1 in random
-// directions, walls twice as stiff, nothing moving, no gravity, no damping,
-// no friction. Velocity Verlet conserves a modified energy; what it loses
-// is the switching of each contact between two steps, an error of either
-// sign per collision ~ (omega0 dt)^2, so the total random-walks.
+// The gas of tests/unit/test_conservation.cpp (vt_test::place_gas,
+// tests/support/gas.hpp): 50 disks on a pitch-2 lattice in a 20 x 20 box
+// with a lid (area fraction 0.1), speed 1 in random directions, walls twice
+// as stiff, nothing moving, no gravity, no damping, no friction. Velocity
+// Verlet conserves a modified energy; what it loses is the switching of
+// each contact between two steps, an error of either sign per collision
+// ~ (omega0 dt)^2, so the total random-walks.
 std::vector<std::string> gas_overrides(const Settings& st, int spc) {
     std::vector<std::string> o = st.overrides;
     for (const char* kv : {"vessel.width=20", "vessel.lid=20", "vessel.side_walls=fixed", "vessel.wall_factor=2",
@@ -76,13 +77,7 @@ EnergyError gas_energy_error(const Settings& st, int spc) {
     EnergyError out;
     for (int seed = 1; seed <= st.gas_seeds; ++seed) {
         vt::Engine engine(scene);
-        vt::Rng rng(static_cast<std::uint64_t>(seed) + 6);
-        for (std::size_t k = 0; k < 50; ++k) {
-            const double angle = 2 * M_PI * rng.uniform();
-            engine.place(k, 1.5 + 2.0 * static_cast<double>(k % 9), 1.5 + 2.0 * static_cast<double>(k / 9),
-                         std::cos(angle), std::sin(angle));
-        }
-        engine.prepare();
+        vt_test::place_gas(engine, static_cast<std::uint64_t>(seed) + 6);
         const double e0 = engine.energy();
         std::int64_t done = 0;
         double last = 0;

@@ -16,16 +16,18 @@
 # Writes OUT/convergence-{time,exponents,planner,sampling,dt}.tsv,
 # OUT/fig/convergence-{time,sampling,dt}.png, OUT/convergence.md; the runs'
 # counts and logs stay in OUT/convergence/. Exits 1 if a run or a stage fails.
-# Usage: pipelines/convergence.sh BIN OUT MODE   (MODE: full | reduced; run from the source tree)
+# Usage: pipelines/convergence.sh BIN OUT MODE   (MODE: full | reduced | smoke; run from the source tree)
 #   full:    the paper scene (friction), 5 runs of 20000 time units, the campaign's forces
 #   reduced: the CI version (frictionless, 3 runs of 2000), under a minute on 2 cores
+#   smoke:   reduced at about 1/7 of its steps, for the sanitizer build's test: every stage
+#            and table, too short for the statistics to mean anything
 set -Eeuo pipefail
 unset LC_ALL
 export LC_NUMERIC=C
 trap 'echo "convergence: error: a step failed (line $LINENO); logs in ${w:-OUT/convergence}/logs" >&2' ERR
 
 die() { echo "convergence: error: $*" >&2; exit 2; }
-[[ $# -eq 3 ]] || die "usage: convergence.sh BIN OUT MODE (full or reduced), found $# arguments"
+[[ $# -eq 3 ]] || die "usage: convergence.sh BIN OUT MODE (full, reduced or smoke), found $# arguments"
 bin=$1 out=${2%/} mode=$3
 scene=pipelines/scenes/uniform.ini
 [[ -r $scene ]] || die "$scene: not found (run from the source tree)"
@@ -39,6 +41,7 @@ done
 # at t_force, Teff from all forces.
 cells="5,3 8,3 5,6 8,6 5,9 8,9"
 jobs_max=2
+equilibrate=50
 case $mode in
 full)
     sets=()
@@ -47,7 +50,7 @@ full)
     s_duration=2000 s_blocks=32 cost_frames=100000   # report 2
     bench_opts=(--phases 1024 --gas-time 400 --gas-seeds 4 --timing-steps 200000)
     ;;
-reduced)
+reduced | smoke)
     # Frictionless (twice as fast), and forces large enough that the drift is
     # resolved in stretches of 8 blocks, so that the short run still measures
     # the 1/sqrt(t) law rather than the skew of a ratio of noisy numbers.
@@ -56,12 +59,16 @@ reduced)
     duration=2000 blocks=128
     s_duration=60 s_blocks=16 cost_frames=20000
     bench_opts=(--phases 64 --gas-time 50 --gas-seeds 2 --timing-steps 50000)
+    # smoke: runs of 250 in 32 blocks (report 1) and of 20 in 8 blocks
+    # (report 2), 2000 cost frames and 5 time units of equilibration: a
+    # seventh of the steps and a fifth of the estimates (each an einstein
+    # and an extrap). Report 3 is reduced's: cheap, and deterministic.
+    [[ $mode == reduced ]] || duration=250 blocks=32 s_duration=20 s_blocks=8 cost_frames=2000 equilibrate=5
     ;;
-*) die "MODE must be full or reduced, found '$mode'" ;;
+*) die "MODE must be full, reduced or smoke, found '$mode'" ;;
 esac
 k_fit=8        # smallest stretch (blocks) in the fit: a jackknife of K blocks has K - 1 degrees of freedom
 ses="1 2 5 10 20"
-equilibrate=50
 read -r -a force_list <<< "$forces"
 nforces=${#force_list[@]}
 t_index=-1

@@ -242,25 +242,29 @@ void Engine::find_near_walls() {
     // at most skin/2 (bottom_steps_), the side walls not at all across.
     steps_since_build_ = 0;
     const double yb = bottom(), lid = scene_.lid, skin = skin_;
-    for (auto& near : near_wall_) near.clear();
+    // Every disk is written and kept by advancing the count, and the springs
+    // of disks far from a wall are released by a select: whether a disk is
+    // near a wall is data-dependent, and a branch on it mispredicts.
+    std::uint32_t* near[4];
+    std::size_t count[4] = {0, 0, 0, 0};
+    for (int w = 0; w < 4; ++w) {
+        near_wall_[w].resize(n_);
+        near[w] = near_wall_[w].data();
+    }
+    double* xis[4] = {s_.xi_left.data(), s_.xi_right.data(), s_.xi_bottom.data(), s_.xi_lid.data()};
+    const bool friction = scene_.friction();
     for (std::size_t k = 0; k < n_; ++k) {
         const double r = radius_[k];
         const double gap[4] = {s_.x[k] - r, scene_.width - s_.x[k] - r, s_.y[k] - r - yb,
                                std::isnan(lid) ? skin : yb + lid - s_.y[k] - r};
-        for (int w = 0; w < 4; ++w)
-            if (!(gap[w] >= skin)) near_wall_[w].push_back(static_cast<std::uint32_t>(k));
-    }
-    if (scene_.friction()) {  // the springs of disks far from a wall are released
-        std::vector<double>* xis[4] = {&s_.xi_left, &s_.xi_right, &s_.xi_bottom, &s_.xi_lid};
         for (int w = 0; w < 4; ++w) {
-            const std::vector<std::uint32_t>& near = near_wall_[w];  // ascending
-            std::size_t q = 0;
-            for (std::size_t k = 0; k < n_; ++k) {
-                if (q < near.size() && near[q] == k) ++q;
-                else (*xis[w])[k] = 0;
-            }
+            const bool is_near = !(gap[w] >= skin);
+            near[w][count[w]] = static_cast<std::uint32_t>(k);
+            count[w] += is_near;
+            if (friction) xis[w][k] = select(is_near, xis[w][k], 0.0);
         }
     }
+    for (int w = 0; w < 4; ++w) near_wall_[w].resize(count[w]);
 }
 
 void Engine::fail(std::size_t k, const std::string& what) const {
@@ -408,17 +412,22 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     const double* __restrict wp = Friction ? wp_.data() : nullptr;
     const CoulombLaw ratios{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // scaled per law
     const double xi_dt = xi_dt_;
+    // Locals, which the compiler keeps in registers: through the reference
+    // and the view it reloaded them at every contact, since the force
+    // arrays might alias them.
+    const S view = sp;
+    double largest = worst;
     for (std::size_t q = 0; q < m; ++q) {
         const std::uint32_t p = touching[q], i = first[p], j = second[p];
         const double dx = x[j] - x[i], dy = y[j] - y[i];
         const double dist = std::sqrt(dx * dx + dy * dy), inv = 1 / dist;
-        const double nx = dx * inv, ny = dy * inv, delta = sp.reach(i, j) - dist;
-        if (delta >= sp.pair_limit(i, j)) report_overlap(i, j, delta);  // >=: coinciding centres have no normal
-        const NormalLaw law = sp.pair(i, j);
+        const double nx = dx * inv, ny = dy * inv, delta = view.reach(i, j) - dist;
+        if (delta >= view.pair_limit(i, j)) report_overlap(i, j, delta);  // >=: coinciding centres have no normal
+        const NormalLaw law = view.pair(i, j);
         double cfx, cfy, ft;
         if constexpr (Friction) {
             const CoulombLaw cl{ratios.kt * law.k, ratios.etat * law.eta, ratios.mu};
-            const double ri = sp.radius(i), rj = sp.radius(j);
+            const double ri = view.radius(i), rj = view.radius(j);
             contact<true>(delta, nx, ny, px[j] - px[i], py[j] - py[i], wp[i] * ri + wp[j] * rj, vx[j] - vx[i],
                           vy[j] - vy[i], w[i] * ri + w[j] * rj, law, cl, xi_dt, &xi[p], cfx, cfy, ft);
             tq[i] -= ft * ri;
@@ -431,8 +440,9 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         fy[j] += cfy;
         fx[i] -= cfx;
         fy[i] -= cfy;
-        worst = delta > worst ? delta : worst;
+        largest = delta > largest ? delta : largest;
     }
+    worst = largest;
 }
 
 template <class S, bool Friction, bool Forcing>

@@ -41,33 +41,35 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
 
 namespace {
 
-// The disks that moved more than sqrt(limit2); `!(a <= b)` so that a NaN
+// Whether some disk moved more than sqrt(limit2); `!(a <= b)` so that a NaN
 // position counts too and forces the build that reports it. (A running
-// std::max would drop the NaN: max(worst, NaN) is worst.) Restrict
-// parameters so that it vectorises.
-std::size_t count_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
-                        const double* __restrict x0, const double* __restrict y0, double limit2) {
-    std::size_t moved = 0;
+// std::max would drop the NaN: max(worst, NaN) is worst.) The count is
+// summed in doubles (exact below 2^53), which GCC vectorises, where a sum of
+// bools it does not. Restrict parameters so that it needs no alias check.
+bool some_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
+                const double* __restrict x0, const double* __restrict y0, double limit2) {
+    double moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
         const double dx = x[k] - x0[k], dy = y[k] - y0[k];
-        moved += !(dx * dx + dy * dy <= limit2);
+        moved += dx * dx + dy * dy <= limit2 ? 0.0 : 1.0;
     }
-    return moved;
+    return moved > 0;
 }
 
 }  // namespace
 
 std::size_t Neighbours::update(const double* x, const double* y) {
-    if (builds_ == 0 || count_moved(n_, x, y, x0_.data(), y0_.data(), half_skin2_) > 0) return build(x, y);
+    if (builds_ == 0 || some_moved(n_, x, y, x0_.data(), y0_.data(), half_skin2_)) return build(x, y);
     return all_finite;
 }
 
 void Neighbours::sort_into_columns(const double* x, const double* y) {
-    const double cw = width_ / columns_;
-    for (std::size_t k = 0; k < n_; ++k) {
-        int c = static_cast<int>(std::floor(x[k] / cw));
-        column_of_[k] = std::clamp(c, 0, columns_ - 1);
-    }
+    // floor(x / cw) clamped to the columns: clamping first and truncating
+    // gives the same column (truncation differs from floor only below 0,
+    // where both clamp to 0) without a call to floor, which x86-64 has no
+    // instruction for before SSE4.1.
+    const double cw = width_ / columns_, last = columns_ - 1;
+    for (std::size_t k = 0; k < n_; ++k) column_of_[k] = static_cast<int>(std::clamp(x[k] / cw, 0.0, last));
     auto less = [&](std::uint32_t a, std::uint32_t b) {
         return column_of_[a] != column_of_[b] ? column_of_[a] < column_of_[b] : y[a] < y[b];
     };
@@ -87,13 +89,18 @@ void Neighbours::sort_into_columns(const double* x, const double* y) {
 }
 
 void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same) {
-    const double r2 = reach_ * reach_;
+    const double r2 = reach_ * reach_, reach = reach_;
+    // Locals, not members: the stores of the pairs might alias the members,
+    // and through `this` every candidate reloaded every array's address.
+    const double* __restrict xs = xs_.data();
+    const double* __restrict ys = ys_.data();
+    const std::uint32_t* __restrict order = order_.data();
     std::size_t lo = b0, m = swept_;
     for (std::size_t a = a0; a < a1; ++a) {
-        const std::uint32_t i = order_[a];
-        const double xi = xs_[a], yi = ys_[a], yhi = yi + reach_;
+        const std::uint32_t i = order[a];
+        const double xi = xs[a], yi = ys[a], yhi = yi + reach;
         if (!same)
-            while (lo < b1 && ys_[lo] < yi - reach_) ++lo;
+            while (lo < b1 && ys[lo] < yi - reach) ++lo;
         std::size_t b = same ? a + 1 : lo;
         if (swept_first_.size() < m + (b1 - b)) {  // room for every candidate, so that the loop need not check
             swept_first_.resize(2 * (m + (b1 - b)));
@@ -103,9 +110,9 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
         std::uint32_t* __restrict ss = swept_second_.data();
         // Every candidate is written and kept by advancing m: whether a
         // candidate is in reach is a coin toss the branch predictor loses.
-        for (; b < b1 && ys_[b] < yhi; ++b) {
-            const std::uint32_t j = order_[b];
-            const double dx = xs_[b] - xi, dy = ys_[b] - yi;
+        for (; b < b1 && ys[b] < yhi; ++b) {
+            const std::uint32_t j = order[b];
+            const double dx = xs[b] - xi, dy = ys[b] - yi;
             const std::uint32_t lo_ij = i ^ ((i ^ j) & -std::uint32_t{j < i});  // min and max without a branch
             sf[m] = lo_ij;
             ss[m] = lo_ij ^ i ^ j;
@@ -119,13 +126,15 @@ void Neighbours::sort_pairs() {
     // Canonical (first, second) order by two stable counting sorts, by
     // second then by first: O(N + pairs) and no data-dependent branch.
     const std::size_t m = swept_;
-    auto counting_sort = [&](const std::uint32_t* key, const std::uint32_t* other, std::uint32_t* key_out,
-                             std::uint32_t* other_out) {
-        std::fill(start_.begin(), start_.end(), 0);
-        for (std::size_t p = 0; p < m; ++p) ++start_[key[p] + 1];
-        for (std::size_t k = 0; k < n_; ++k) start_[k + 1] += start_[k];
+    const std::size_t n = n_;
+    std::uint32_t* __restrict start = start_.data();  // a local: see add_pairs
+    auto counting_sort = [&](const std::uint32_t* __restrict key, const std::uint32_t* __restrict other,
+                             std::uint32_t* __restrict key_out, std::uint32_t* __restrict other_out) {
+        std::fill(start, start + n + 1, 0);
+        for (std::size_t p = 0; p < m; ++p) ++start[key[p] + 1];
+        for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
         for (std::size_t p = 0; p < m; ++p) {
-            const std::uint32_t slot = start_[key[p]]++;
+            const std::uint32_t slot = start[key[p]]++;
             key_out[slot] = key[p];
             other_out[slot] = other[p];
         }

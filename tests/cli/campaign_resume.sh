@@ -12,13 +12,15 @@
 #   the uninterrupted run: nothing is simulated twice;
 # - the tables are those of the uninterrupted campaign, and the checkpoints
 #   are gone once the runs' tables have landed.
+# The probe runs, which only have to finish alike in both campaigns, are 5
+# time units instead of the preset's 30.
 set -euo pipefail
 BIN=$1 SRC=$2
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 build=$(cd "$BIN/.." && pwd)
 mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES=0.5 SEED=5 BASE_DURATION=300
-    CHECKPOINT_EVERY=50)
+    PROBE_DURATION=5 CHECKPOINT_EVERY=50)
 # On a failure, what make and the baseline said, to see why.
 fail() {
     echo "FAIL: $*" >&2

@@ -4,11 +4,15 @@
 # 2. make -j2 and make -j1 of the same seeds give identical tables;
 # 3. a campaign killed in the middle and run again finishes without redoing
 #    finished runs, without a corrupt file, and with the same tables.
+# The probe runs are 10 time units instead of the preset's 30: none of this
+# depends on their length (the baseline, which decides which cells have a
+# flow direction, keeps the preset's 40), and they were two thirds of the
+# test's time.
 set -euo pipefail
 BIN=$1 SRC=$2
 scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
 build=$(cd "$BIN/.." && pwd)
-mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES="0.2 0.5" SEED=5)
+mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES="0.2 0.5" PROBE_DURATION=10 SEED=5)
 tables=(flow.tsv temps.tsv teff.tsv t0.tsv)
 
 campaign() {  # OUT, then make flags
@@ -44,9 +48,9 @@ echo "campaign -j1 = -j2"
 "${mk[@]}" OUT="$scratch/c" plan > /dev/null
 setsid "${mk[@]}" OUT="$scratch/c" -j1 "$scratch/c/report.md" > /dev/null 2>&1 &  # its own process group
 pid=$!
-for _ in $(seq 600); do
+for _ in $(seq 3000); do
     [[ $(ls "$scratch/c/probe/"*.counts 2>/dev/null | wc -l) -ge 3 ]] && break
-    sleep 0.1
+    sleep 0.02
 done
 kill -TERM -- -"$pid"
 wait "$pid" 2>/dev/null || true

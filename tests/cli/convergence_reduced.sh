@@ -13,6 +13,14 @@
 # - every table and the report exist, the report has its three sections
 #   and holds no inf or nan; every figure is a PNG;
 # - refusals: a wrong mode or number of arguments (exit 2, with the message).
+# In the sanitizer build (VT_SANITIZE) the campaign is the smoke mode instead:
+# the same stages, options and tables at a seventh of the steps (and a fifth
+# of the analysis runs), which sanitizes the same code; its runs are too short
+# for the statistics, so the three statistical checks (the exponents, the
+# error falling with run length, the planner growing) and the report's
+# freedom from nan are left to the Release build, and the rest is checked
+# as above. The reduced campaign costs 3 minutes of core time under
+# AddressSanitizer, the smoke one 40 s.
 set -euo pipefail
 BIN=$1 SRC=$2
 scratch=$(mktemp -d)
@@ -21,10 +29,14 @@ cd "$SRC"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # rows of a table without its '#' lines and column line
 rows() { awk -F'\t' '!/^#/ && ++n > 1' "$1"; }
+mode=reduced
+! grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null || mode=smoke
+statistics() { [[ $mode == reduced ]]; }
 
 rc=0
-pipelines/convergence.sh "$BIN" "$scratch" reduced 2> "$scratch/err" || rc=$?
-[[ $rc -eq 0 ]] || { cat "$scratch/err" >&2; fail "convergence.sh reduced exited $rc"; }
+pipelines/convergence.sh "$BIN" "$scratch" "$mode" 2> "$scratch/err" || rc=$?
+[[ $rc -eq 0 ]] || { cat "$scratch/err" >&2; fail "convergence.sh $mode exited $rc"; }
+grep -qx "# mode $mode" "$scratch/convergence-time.tsv" || fail "convergence-time.tsv: not of mode $mode"
 
 for t in time exponents planner sampling dt; do
     f=$scratch/convergence-$t.tsv
@@ -35,24 +47,25 @@ for t in time exponents planner sampling dt; do
 done
 
 # the exponents: measured from at least 3 cells of at least 3 run lengths
-rows "$scratch/convergence-exponents.tsv" | awk -F'\t' '
+rows "$scratch/convergence-exponents.tsv" | awk -F'\t' -v statistics="$(statistics && echo 1)" '
     $2 == "all" { all[$1] = $3; pts[$1] = $5 }
     $2 != "all" && $5 >= 3 { cells[$1]++ }
     END {
         for (q in all) printf "convergence: %s exponent %s from %d points of %d cells\n", q, all[q], pts[q], cells[q]
         if (!("T" in all) || !("Teff" in all)) { print "FAIL: no fitted exponent of T or Teff"; exit 1 }
+        if (!statistics) exit 0
         for (q in all) {
             if (all[q] == "nan" || all[q] + 0.5 > 0.15 || all[q] + 0.5 < -0.15) { print "FAIL: " q " exponent " all[q] " is not within 0.15 of -0.5"; exit 1 }
             if (cells[q] < 3) { print "FAIL: " q " fitted from fewer than 3 cells"; exit 1 }
         }
     }' || fail "exponents"
 # every fitted error is finite and positive, and each cell's error falls from its shortest fitted run to the whole run
-rows "$scratch/convergence-time.tsv" | awk -F'\t' '
+rows "$scratch/convergence-time.tsv" | awk -F'\t' -v statistics="$(statistics && echo 1)" '
     $12 == 1 { if ($10 == "nan" || $10 <= 0) { print "FAIL: fitted row with error " $10; exit 1 }
                c = $1 " " $2 "," $3; if (!(c in first)) first[c] = $10; last[c] = $10 }
-    END { for (c in first) if (!(last[c] < first[c])) { print "FAIL: " c ": the error does not fall with run length"; exit 1 } }' ||
+    END { if (statistics) for (c in first) if (!(last[c] < first[c])) { print "FAIL: " c ": the error does not fall with run length"; exit 1 } }' ||
     fail "time table"
-rows "$scratch/convergence-planner.tsv" | awk -F'\t' '
+! statistics || rows "$scratch/convergence-planner.tsv" | awk -F'\t' '
     { if ($2 == "nan" || $2 <= prev) { print "FAIL: planner run time " $2 " for " $1 " (previous " prev ")"; exit 1 } prev = $2 }' ||
     fail "planner"
 
@@ -79,7 +92,8 @@ for h in '## 1. Statistical error against run time' '## 2. Sampling interval' '#
          '**Planner**' '**What to conclude:**'; do
     grep -qF -- "$h" "$md" || fail "report: no '$h'"
 done
-! grep -qiwE 'inf|nan' "$md" || fail "report holds inf or nan: $(grep -iwE 'inf|nan' "$md" | head -2)"
+! grep -qiw inf "$md" || fail "report holds inf: $(grep -iw inf "$md" | head -2)"
+! statistics || ! grep -qiw nan "$md" || fail "report holds nan: $(grep -iw nan "$md" | head -2)"
 for p in time sampling dt; do
     png=$scratch/fig/convergence-$p.png
     [[ $(head -c 8 "$png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$png: not a PNG"
@@ -88,8 +102,8 @@ done
 # refusals
 rc=0
 pipelines/convergence.sh "$BIN" "$scratch/x" fast 2> "$scratch/err" || rc=$?
-[[ $rc -eq 2 ]] && grep -q "MODE must be full or reduced, found 'fast'" "$scratch/err" || fail "a wrong mode: exit $rc, $(cat "$scratch/err")"
+[[ $rc -eq 2 ]] && grep -q "MODE must be full, reduced or smoke, found 'fast'" "$scratch/err" || fail "a wrong mode: exit $rc, $(cat "$scratch/err")"
 rc=0
 pipelines/convergence.sh "$BIN" "$scratch/x" 2> "$scratch/err" || rc=$?
 [[ $rc -eq 2 ]] && grep -q "usage: convergence.sh BIN OUT MODE" "$scratch/err" || fail "two arguments: exit $rc"
-echo "convergence: reduced campaign as expected"
+echo "convergence: $mode campaign as expected"

@@ -7,14 +7,27 @@
 # report), hang (20 s) or, in a build without AddressSanitizer (whose shadow
 # memory ulimit -v forbids), need more than 1 GiB of address space. Every
 # failure is listed, then the test fails.
+#
+# What runs where: the Release build runs every entry through every command
+# of its role (521 runs). The sanitizer build (VT_SANITIZE), where a run
+# costs ~0.12 s of start-up and leak check instead of ~0.01 s, runs every
+# entry through one command of its role, in turn: the k-th entry of a role
+# (k = 0, 1, ... in catalogue order) through its command k mod n, n the
+# role's commands, and every command for a role of fewer than n entries; so
+# every entry and every command of a role still runs sanitized (251 runs,
+# about half). VT_HOSTILE_ALL=1 runs them all there too.
 set -euo pipefail
 BIN=$1 SRC=$2
 hostile=$SRC/tests/hostile data=$SRC/tests/data
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 bash "$hostile/generate.sh" "$scratch/gen"
-limit_kib=
-grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null || limit_kib=$((1 << 20))
+limit_kib= rotate=
+if grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null; then
+    [[ ${VT_HOSTILE_ALL:-0} == 1 ]] || rotate=1
+else
+    limit_kib=$((1 << 20))
+fi
 
 # The commands of each role, one a line; %F is the entry's file, %D
 # tests/data, %H tests/hostile. The other inputs are valid fixtures, so that
@@ -61,7 +74,12 @@ role[scene-run]='dem --no-progress --duration 0.01 --equilibrate 0 %F
 probe --direction 0,1 --cells 1,1 --f-over-mg 0.1 --no-progress --duration 0.01 --equilibrate 0 %F'
 
 failures=() entries=0 runs=0
+declare -A seen total  # entries of each role so far, and in all
+while IFS=$'\t' read -r file name _; do
+    [[ -z $file || $file == \#* ]] || total[$name]=$((${total[$name]:-0} + 1))
+done <"$hostile/catalogue.tsv"
 # check FILE CODE REGEX WORDS...: runs one command and records what is wrong with it.
+# (Bash builtins only, but for the run itself: a fork costs ~5 ms here.)
 check() {
     local file=$1 code=$2 regex=$3 tool=$4 rc=0 words=()
     shift 3
@@ -76,16 +94,23 @@ check() {
         exec timeout 20 "${words[@]}"
     ) >"$scratch/out" 2>"$scratch/err" </dev/null || rc=$?
     runs=$((runs + 1))
-    local what="${*//$SRC\//} ($(basename "$file")):" line
-    line=$(awk -v p="^$tool: error: " '$0 ~ p { print; exit }' "$scratch/err")
+    local what="${*//$SRC\//} (${file##*/}):" line= first= l err=
+    # stderr's first line, first "TOOL: error: " line, and whether and how a sanitizer reported
+    local reported=0 sanitizer=
+    while IFS= read -r l || [[ -n $l ]]; do
+        [[ -n $first ]] || first=${l:0:300}
+        [[ -n $line || $l != "$tool: error: "* ]] || line=$l
+        [[ ! $l =~ runtime\ error:|AddressSanitizer|LeakSanitizer ]] || reported=1
+        [[ -n $sanitizer || ! $l =~ runtime\ error:|Sanitizer ]] || sanitizer=$l
+    done <"$scratch/err"
     if [[ $rc -eq 124 ]]; then failures+=("$what hangs (killed after 20 s)"); return; fi
     if [[ $rc -gt 128 ]]; then failures+=("$what killed by signal $((rc - 128))"); return; fi
-    if grep -qE 'runtime error:|AddressSanitizer|LeakSanitizer' "$scratch/err"; then
-        failures+=("$what sanitizer report: $(awk '/runtime error:|Sanitizer/ { print; exit }' "$scratch/err")")
+    if ((reported)); then
+        failures+=("$what sanitizer report: $sanitizer")
         return
     fi
     if [[ $rc -ne $code ]]; then
-        failures+=("$what exit $rc, expected $code: $(awk 'NR == 1' "$scratch/err" | cut -c1-300)")
+        failures+=("$what exit $rc, expected $code: $first")
         return
     fi
     if [[ $code -eq 0 ]]; then
@@ -95,9 +120,9 @@ check() {
         fi
         return
     fi
-    if [[ -z $line ]]; then failures+=("$what no '$tool: error: ' line: $(awk 'NR == 1' "$scratch/err")"); return; fi
+    if [[ -z $line ]]; then failures+=("$what no '$tool: error: ' line: $first"); return; fi
     # A runtime failure (exit 1) names its own place instead: the step and the particle.
-    [[ $code -ne 2 || $line == *"$(basename "$file")"* ]] || failures+=("$what the message does not name the file: $line")
+    [[ $code -ne 2 || $line == *"${file##*/}"* ]] || failures+=("$what the message does not name the file: $line")
     [[ $line =~ $regex ]] || failures+=("$what the message does not match /$regex/: $line")
 }
 
@@ -111,9 +136,13 @@ while IFS=$'\t' read -r file name code regex _; do
     [[ -e $path ]] || { failures+=("catalogue: $file does not exist"); continue; }
     [[ $regex == - ]] && regex=
     entries=$((entries + 1))
-    while read -ra cmd; do
+    mapfile -t cmds <<<"${role[$name]}"
+    k=${seen[$name]:-0} seen[$name]=$((${seen[$name]:-0} + 1))
+    [[ -z $rotate || ${total[$name]} -lt ${#cmds[@]} ]] || cmds=("${cmds[k % ${#cmds[@]}]}")
+    for c in "${cmds[@]}"; do
+        read -ra cmd <<<"$c"
         check "$path" "$code" "$regex" "${cmd[@]}"
-    done <<<"${role[$name]}"
+    done
 done <"$hostile/catalogue.tsv"
 
 if [[ ${#failures[@]} -gt 0 ]]; then
@@ -121,4 +150,4 @@ if [[ ${#failures[@]} -gt 0 ]]; then
     echo "${#failures[@]} of $runs runs failed ($entries catalogue entries)" >&2
     exit 1
 fi
-echo "$entries catalogue entries, $runs runs: every exit, message and limit as expected${limit_kib:+ (ulimit -v $limit_kib KiB)}"
+echo "$entries catalogue entries, $runs runs${rotate:+ (one command of its role per entry, in turn)}: every exit, message and limit as expected${limit_kib:+ (ulimit -v $limit_kib KiB)}"

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "dem/engine.hpp"
-#include "rng.hpp"
 #include "support/dem_scene.hpp"
+#include "support/gas.hpp"
 
 TEST_CASE("conservation: energy of a frictionless elastic gas over 1e6 steps", "[dem][conservation]") {
     // 50 disks (area fraction 0.10) in a closed 20 x 20 box, every contact
@@ -30,13 +30,7 @@ TEST_CASE("conservation: energy of a frictionless elastic gas over 1e6 steps", "
         "[run]\nsteps_per_contact = 200\n");
     REQUIRE_FALSE(scene.friction());
     vt::Engine engine(scene);
-    vt::Rng rng(7);
-    for (std::size_t k = 0; k < 50; ++k) {
-        const double angle = 2 * M_PI * rng.uniform();
-        engine.place(k, 1.5 + 2.0 * static_cast<double>(k % 9), 1.5 + 2.0 * static_cast<double>(k / 9),
-                     std::cos(angle), std::sin(angle));
-    }
-    engine.prepare();
+    vt_test::place_gas(engine, 7);
     const double e0 = engine.energy();
     REQUIRE(e0 == Approx(25).epsilon(1e-12));  // no contact at the start: 50 x m v^2 / 2
     double worst = 0;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "dem/engine.hpp"
@@ -170,6 +171,20 @@ TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") 
     REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
     y[1] = std::nan("");
     CHECK(nb.update(x.data(), y.data()) == 1);
+}
+
+TEST_CASE("neighbours: disks pushed past a side wall are in the edge column", "[dem][neighbours]") {
+    // A deep impact takes a centre past the wall (x < 0 or x > width): such
+    // a disk belongs to the edge column, and its pairs with disks inside are
+    // listed. Cutoff 1 and skin 0.5 in a vessel 6 wide: four columns of 1.5.
+    std::vector<double> x = {-0.4, 0.5, 6.3, 5.2, 3}, y = {1, 1.2, 1, 1.3, 1};
+    vt::Neighbours nb;
+    nb.configure(x.size(), 1, 0.5, 6, false);
+    REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::size_t p = 0; p < nb.pairs(); ++p) pairs.emplace_back(nb.first()[p], nb.second()[p]);
+    using P = std::pair<std::uint32_t, std::uint32_t>;
+    CHECK(pairs == std::vector<P>{{0, 1}, {2, 3}});
 }
 
 TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[dem][neighbours]") {
