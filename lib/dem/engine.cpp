@@ -14,7 +14,6 @@ namespace detail {
 // The one-species case: every parameter is a constant the compiler folds
 // into the loop, no per-pair look-up (SPEC §3: only the physics the scene has).
 struct OneSpecies {
-    static constexpr bool uniform = true;  // one law and one reach for every pair
     double r, d, inv_m, inv_i, limit;
     NormalLaw pair_law, wall_law;
     double radius(std::size_t) const { return r; }
@@ -29,7 +28,6 @@ struct OneSpecies {
 
 // Several species: per-disk arrays and a species-pair table.
 struct ManySpecies {
-    static constexpr bool uniform = false;
     const double *r, *inv_m, *inv_i, *k, *eta, *kw, *etaw;
     const std::uint8_t* sp;
     std::size_t ns;
@@ -207,33 +205,30 @@ void Engine::prepare() {
         std::fill(s_.xi_bottom.begin(), s_.xi_bottom.end(), 0);
         std::fill(s_.xi_lid.begin(), s_.xi_lid.end(), 0);
     }
-    configure_neighbours();
     std::copy(s_.vx.begin(), s_.vx.end(), vpx_.begin());
     std::copy(s_.vy.begin(), s_.vy.end(), vpy_.begin());
     if (scene_.friction()) std::copy(s_.w.begin(), s_.w.end(), wp_.begin());
     check_state();
-    std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
-    if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
-    find_near_walls();
+    start_lists();
     xi_dt_ = 0;  // the initial forces do not advance the springs
     dispatch_forces();
 }
 
-void Engine::configure_neighbours() {
+void Engine::start_lists() {
     nb_.configure(n_, 2 * max_radius_, skin_, scene_.width, scene_.friction());
     // The bottom moves at most A omega dt per step: rebuild before it can
     // have moved skin/2 (find_near_walls).
     const double steps = skin_ / 2 / (std::fabs(scene_.amplitude * scene_.omega) * scene_.dt);
     bottom_steps_ = steps < 1e15 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(steps)) : INT64_MAX;
+    const std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
+    if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
+    find_near_walls();
 }
 
 void Engine::set_skin(double diameters) {
     if (!(diameters > 0 && diameters < 100)) throw InputError("neighbour-list skin must be in (0, 100) diameters");
     skin_ = diameters * 2 * max_radius_;
-    configure_neighbours();
-    const std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
-    if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
-    find_near_walls();
+    start_lists();
 }
 
 void Engine::find_near_walls() {

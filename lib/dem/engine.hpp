@@ -102,7 +102,9 @@ private:
     void pair_forces(const S& sp, double* fx, double* fy, double* tq, double& worst);
     void dispatch_forces();
     void find_near_walls();
-    void configure_neighbours();
+    // Configures and builds the neighbour list and the wall candidates
+    // afresh for the current state and skin.
+    void start_lists();
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
     void report_overlap(std::size_t i, std::size_t j, double delta) const;
 
