@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "dem/laws.hpp"
 #include "errors.hpp"
@@ -24,6 +25,7 @@ struct OneSpecies {
     double diameter(std::size_t) const { return d; }
     double pair_limit(std::size_t, std::size_t) const { return limit; }
     double reach(std::size_t, std::size_t) const { return d; }
+    static constexpr bool per_pair = false;  // one reach and law for every pair
 };
 
 // Several species: per-disk arrays and a species-pair table.
@@ -43,6 +45,7 @@ struct ManySpecies {
     double diameter(std::size_t i) const { return 2 * r[i]; }
     double pair_limit(std::size_t i, std::size_t j) const { return max_overlap * 2 * std::min(r[i], r[j]); }
     double reach(std::size_t i, std::size_t j) const { return r[i] + r[j]; }
+    static constexpr bool per_pair = true;  // each pair's own reach and law
 };
 
 }  // namespace detail
@@ -80,25 +83,152 @@ inline void contact(double delta, double nx, double ny, double dvxp, double dvyp
     }
 }
 
-// The integrator's sweeps over disks, one component at a time; restrict
-// parameters (which GCC honours, unlike restrict locals) let them vectorise
-// without run-time alias checks.
-void kick_drift_predict(std::size_t n, double h, double dt, double* __restrict x, double* __restrict v,
-                        const double* __restrict a, double* __restrict predicted) {
+// One disk-disk contact: what the law needs (the separation (dx, dy) =
+// x_j - x_i, the relative velocities and spins as contact() takes them, the
+// spring, the reach and the law) and what it gives (the overlap, the force
+// on j and the updated spring).
+struct PairIn {
+    double dx, dy, dvxp, dvyp, spinp, dvxh, dvyh, spinh, xi, reach;
+    NormalLaw law;
+};
+struct PairOut {
+    double delta, fx, fy, ft, xi;
+};
+
+template <bool Friction>
+inline PairOut pair_contact(const PairIn& c, const CoulombLaw& ratios, double xi_dt) {
+    const double dist = std::sqrt(c.dx * c.dx + c.dy * c.dy), inv = 1 / dist;
+    const double nx = c.dx * inv, ny = c.dy * inv;
+    PairOut o;
+    o.delta = c.reach - dist;
+    if constexpr (Friction) {
+        const CoulombLaw cl{ratios.kt * c.law.k, ratios.etat * c.law.eta, ratios.mu};
+        o.xi = c.xi;
+        contact<true>(o.delta, nx, ny, c.dvxp, c.dvyp, c.spinp, c.dvxh, c.dvyh, c.spinh, c.law, cl, xi_dt, &o.xi,
+                      o.fx, o.fy, o.ft);
+    } else {
+        o.xi = 0;
+        contact<false>(o.delta, nx, ny, c.dvxp, c.dvyp, 0, 0, 0, 0, c.law, ratios, 0, nullptr, o.fx, o.fy, o.ft);
+    }
+    return o;
+}
+
+}  // namespace
+
+namespace detail {
+
+// Up to `capacity` contacts, one array per quantity, so that the law runs
+// over them in vector registers (pair_contacts). Arrays of fixed size in
+// one object: every quantity of contact q is at a constant offset from one
+// address, where separate buffers would need a register each and the
+// gathering and adding loops ran out of them. The reach and law are stored
+// only when each pair has its own (PerPair).
+struct PairBatch {
+    static constexpr std::size_t capacity = 64;
+    double dx[capacity], dy[capacity], dvxp[capacity], dvyp[capacity], spinp[capacity], dvxh[capacity],
+        dvyh[capacity], spinh[capacity], xi[capacity], reach[capacity], k[capacity], eta[capacity],
+        delta[capacity], fx[capacity], fy[capacity], ft[capacity];
+    template <bool Friction, bool PerPair>
+    void put(std::size_t q, const PairIn& c) {
+        dx[q] = c.dx, dy[q] = c.dy, dvxp[q] = c.dvxp, dvyp[q] = c.dvyp;
+        if constexpr (Friction) spinp[q] = c.spinp, dvxh[q] = c.dvxh, dvyh[q] = c.dvyh, spinh[q] = c.spinh, xi[q] = c.xi;
+        if constexpr (PerPair) reach[q] = c.reach, k[q] = c.law.k, eta[q] = c.law.eta;
+    }
+    // `common`: the reach and law when not PerPair.
+    template <bool Friction, bool PerPair>
+    PairIn in(std::size_t q, const PairIn& common) const {
+        PairIn c = common;
+        c.dx = dx[q], c.dy = dy[q], c.dvxp = dvxp[q], c.dvyp = dvyp[q];
+        if constexpr (Friction) c.spinp = spinp[q], c.dvxh = dvxh[q], c.dvyh = dvyh[q], c.spinh = spinh[q], c.xi = xi[q];
+        if constexpr (PerPair) c.reach = reach[q], c.law = {k[q], eta[q]};
+        return c;
+    }
+    template <bool Friction>
+    void put(std::size_t q, const PairOut& o) {
+        delta[q] = o.delta, fx[q] = o.fx, fy[q] = o.fy;
+        if constexpr (Friction) ft[q] = o.ft, xi[q] = o.xi;
+    }
+    template <bool Friction>
+    PairOut out(std::size_t q) const {
+        PairOut o{delta[q], fx[q], fy[q], 0, 0};
+        if constexpr (Friction) o.ft = ft[q], o.xi = xi[q];
+        return o;
+    }
+};
+
+void delete_batch(PairBatch* b) { delete b; }
+
+}  // namespace detail
+
+using detail::PairBatch;
+
+namespace {
+
+// pair_contact() over the first m contacts of a batch, contact by contact
+// with nothing carried from one to the next, so that GCC vectorises it.
+// Compiled for AVX2 too, chosen at run time; no FMA, so the bits are those
+// of the scalar evaluation.
+template <bool Friction, bool PerPair>
+__attribute__((target_clones("avx2", "default"))) void pair_contacts(std::size_t m, PairBatch& b,
+                                                                     const PairIn& common,
+                                                                     const CoulombLaw& ratios, double xi_dt) {
+    const PairIn c = common;
+    const CoulombLaw rs = ratios;
+    for (std::size_t q = 0; q < m; ++q)
+        b.put<Friction>(q, pair_contact<Friction>(b.in<Friction, PerPair>(q, c), rs, xi_dt));
+}
+
+// Forces and torques to accelerations, gravity last. Compiled for AVX2
+// too, like the integrator's sweeps below.
+template <bool Friction, class S>
+__attribute__((target_clones("avx2", "default"))) void to_accelerations(std::size_t n, const S& sp, double g,
+                                                                        double* __restrict fx,
+                                                                        double* __restrict fy,
+                                                                        double* __restrict tq) {
+    const S view = sp;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double im = view.inv_mass(k);
+        fx[k] *= im;
+        fy[k] = fy[k] * im - g;
+        if constexpr (Friction) tq[k] *= view.inv_inertia(k);
+    }
+}
+
+// The integrator's sweeps over disks. Restrict parameters (which GCC
+// honours, unlike restrict locals) let them vectorise without run-time alias
+// checks, and each is compiled for AVX2 too, chosen at run time (no FMA: the
+// results are those of the SSE2 build, bit for bit).
+//
+// Kick and drift both components, predict the end-of-step velocity v + a dt
+// for the dashpots (second order, where the half-step velocity is first),
+// and, in the same sweep, whether some disk moved far enough from (x0, y0)
+// to ask for a rebuild of the neighbour list (Neighbours::displaced).
+__attribute__((target_clones("avx2", "default"))) bool kick_drift_predict(
+    std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
+    double* __restrict vy, const double* __restrict ax, const double* __restrict ay, double* __restrict px,
+    double* __restrict py, const double* __restrict x0, const double* __restrict y0, double limit2) {
+    double moved = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        vx[k] += h * ax[k];
+        x[k] += dt * vx[k];
+        px[k] = vx[k] + h * ax[k];
+        vy[k] += h * ay[k];
+        y[k] += dt * vy[k];
+        py[k] = vy[k] + h * ay[k];
+        moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2);
+    }
+    return moved > 0;
+}
+__attribute__((target_clones("avx2", "default"))) void kick_predict(std::size_t n, double h, double* __restrict v,
+                                                                    const double* __restrict a,
+                                                                    double* __restrict predicted) {
     for (std::size_t k = 0; k < n; ++k) {
         v[k] += h * a[k];
-        x[k] += dt * v[k];
         predicted[k] = v[k] + h * a[k];
     }
 }
-void kick_predict(std::size_t n, double h, double* __restrict v, const double* __restrict a,
-                  double* __restrict predicted) {
-    for (std::size_t k = 0; k < n; ++k) {
-        v[k] += h * a[k];
-        predicted[k] = v[k] + h * a[k];
-    }
-}
-void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
+__attribute__((target_clones("avx2", "default"))) void kick(std::size_t n, double h, double* __restrict v,
+                                                            const double* __restrict a) {
     for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
 }
 
@@ -112,7 +242,10 @@ std::string describe(double v) {
 }  // namespace
 
 Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
-    : scene_(scene), n_(static_cast<std::size_t>(scene.particles())), forced_(std::move(forced)) {
+    : scene_(scene),
+      n_(static_cast<std::size_t>(scene.particles())),
+      forced_(std::move(forced)),
+      batch_(scene.friction() ? new PairBatch : nullptr, detail::delete_batch) {
     for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.ax, &s_.ay, &vpx_, &vpy_}) v->assign(n_, 0);
     if (scene_.friction())
         for (auto* v : {&s_.w, &s_.alpha, &s_.xi_left, &s_.xi_right, &s_.xi_bottom, &s_.xi_lid, &wp_})
@@ -248,17 +381,22 @@ void Engine::find_near_walls() {
     }
     double* xis[4] = {s_.xi_left.data(), s_.xi_right.data(), s_.xi_bottom.data(), s_.xi_lid.data()};
     const bool friction = scene_.friction();
-    for (std::size_t k = 0; k < n_; ++k) {
-        const double r = radius_[k];
-        const double gap[4] = {s_.x[k] - r, scene_.width - s_.x[k] - r, s_.y[k] - r - yb,
-                               std::isnan(lid) ? skin : yb + lid - s_.y[k] - r};
-        for (int w = 0; w < 4; ++w) {
-            const bool is_near = !(gap[w] >= skin);
-            near[w][count[w]] = static_cast<std::uint32_t>(k);
-            count[w] += is_near;
-            if (friction) xis[w][k] = select(is_near, xis[w][k], 0.0);
+    // Without a lid its list stays empty and its gaps are not computed.
+    auto sweep = [&](auto walls) {
+        for (std::size_t k = 0; k < n_; ++k) {
+            const double r = radius_[k];
+            const double gap[4] = {s_.x[k] - r, scene_.width - s_.x[k] - r, s_.y[k] - r - yb,
+                                   walls == 4 ? yb + lid - s_.y[k] - r : skin};
+            for (int w = 0; w < walls; ++w) {
+                const bool is_near = !(gap[w] >= skin);
+                near[w][count[w]] = static_cast<std::uint32_t>(k);
+                count[w] += is_near;
+                if (friction) xis[w][k] = select(is_near, xis[w][k], 0.0);
+            }
         }
-    }
+    };
+    if (std::isnan(lid)) sweep(std::integral_constant<int, 3>{});
+    else sweep(std::integral_constant<int, 4>{});
     for (int w = 0; w < 4; ++w) near_wall_[w].resize(count[w]);
 }
 
@@ -285,6 +423,20 @@ void Engine::report_overlap(std::size_t i, std::size_t j, double delta) const {
 void Engine::check_state() const {
     const double yb = bottom();
     const double escape = escape_height_diameters * 2 * max_radius_;
+    // The common case, every disk finite and in the vessel, in one sweep that
+    // GCC vectorises (v - v is 0 for a finite v, NaN otherwise); the disks
+    // are looked at one by one only when some disk fails.
+    const double ceiling = std::isnan(scene_.lid) ? escape : INFINITY;
+    const double* __restrict x = s_.x.data();
+    const double* __restrict y = s_.y.data();
+    const double* __restrict vx = s_.vx.data();
+    const double* __restrict vy = s_.vy.data();
+    double suspects = 0;
+    for (std::size_t k = 0; k < n_; ++k) {
+        const double finite = (x[k] - x[k]) + (y[k] - y[k]) + (vx[k] - vx[k]) + (vy[k] - vy[k]);
+        suspects += finite == 0 && !(y[k] - yb > ceiling) ? 0.0 : 1.0;
+    }
+    if (suspects == 0) return;
     for (std::size_t k = 0; k < n_; ++k) {
         const double h = s_.y[k] - yb;
         if (!std::isfinite(s_.x[k]) || !std::isfinite(s_.y[k]) || !std::isfinite(s_.vx[k]) || !std::isfinite(s_.vy[k]))
@@ -348,15 +500,13 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     double *ax = s_.ax.data(), *ay = s_.ay.data(), *px = vpx_.data(), *py = vpy_.data();
     xi_dt_ = dt;
     for (std::int64_t step = 0; step < steps; ++step) {
-        // Kick and drift; the predicted end-of-step velocity v + a dt feeds
-        // the dashpots (second order, where the half-step velocity is first).
-        kick_drift_predict(n, h, dt, x, vx, ax, px);
-        kick_drift_predict(n, h, dt, y, vy, ay, py);
+        const bool moved =
+            kick_drift_predict(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2());
         if constexpr (Friction) kick_predict(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
         const std::int64_t before = nb_.builds();
-        const std::size_t bad = ++steps_since_build_ >= bottom_steps_ ? nb_.build(x, y) : nb_.update(x, y);
+        const std::size_t bad = ++steps_since_build_ >= bottom_steps_ ? nb_.build(x, y) : nb_.update(x, y, moved);
         if (bad != Neighbours::all_finite) fail(bad, "non-finite position (NaN): the integration blew up");
         if (nb_.builds() != before) {
             check_state();
@@ -370,13 +520,21 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     stats_.rebuilds = nb_.builds();
 }
 
-// Disk-disk contacts in two passes: first the listed pairs that touch,
-// compacted without a branch (which pairs touch is data-dependent, a third
-// of the list at the paper's density, and a branch on it mispredicts), then
-// the contact law over those alone.
+// Disk-disk contacts. First the listed pairs that touch, compacted without
+// a branch (which pairs touch is data-dependent, a third of the list at the
+// paper's density, and a branch on it mispredicts). Then, contact by contact
+// and in list order, so that every disk's sum runs over its partners in the
+// same order whatever the path: gather what the law needs, apply the law
+// (pair_contact), add the forces to the disks.
+//
+// With friction the law runs over a batch of all the contacts at once, in
+// vector registers (pair_contacts), between a gathering and an adding pass:
+// measured, that makes the frictional step 6 % faster with AVX2, while the
+// frictionless law is too short to pay for the extra passes (8 % slower).
 template <class S, bool Friction>
 void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
                          double& worst) {
+    constexpr bool batched = Friction;
     const std::uint32_t* __restrict first = nb_.first();
     const std::uint32_t* __restrict second = nb_.second();
     double* __restrict xi = Friction ? nb_.xi() : nullptr;
@@ -412,30 +570,51 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     // arrays might alias them.
     const S view = sp;
     double largest = worst;
-    for (std::size_t q = 0; q < m; ++q) {
+    auto gather = [&](std::size_t q) {
         const std::uint32_t p = touching[q], i = first[p], j = second[p];
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
-        const double dist = std::sqrt(dx * dx + dy * dy), inv = 1 / dist;
-        const double nx = dx * inv, ny = dy * inv, delta = view.reach(i, j) - dist;
-        if (delta >= view.pair_limit(i, j)) report_overlap(i, j, delta);  // >=: coinciding centres have no normal
-        const NormalLaw law = view.pair(i, j);
-        double cfx, cfy, ft;
+        PairIn c{};
+        c.dx = x[j] - x[i];
+        c.dy = y[j] - y[i];
+        c.dvxp = px[j] - px[i];
+        c.dvyp = py[j] - py[i];
         if constexpr (Friction) {
-            const CoulombLaw cl{ratios.kt * law.k, ratios.etat * law.eta, ratios.mu};
             const double ri = view.radius(i), rj = view.radius(j);
-            contact<true>(delta, nx, ny, px[j] - px[i], py[j] - py[i], wp[i] * ri + wp[j] * rj, vx[j] - vx[i],
-                          vy[j] - vy[i], w[i] * ri + w[j] * rj, law, cl, xi_dt, &xi[p], cfx, cfy, ft);
-            tq[i] -= ft * ri;
-            tq[j] -= ft * rj;
-        } else {
-            contact<false>(delta, nx, ny, px[j] - px[i], py[j] - py[i], 0, 0, 0, 0, law, ratios, 0, nullptr, cfx,
-                           cfy, ft);
+            c.spinp = wp[i] * ri + wp[j] * rj;
+            c.dvxh = vx[j] - vx[i];
+            c.dvyh = vy[j] - vy[i];
+            c.spinh = w[i] * ri + w[j] * rj;
+            c.xi = xi[p];
         }
-        fx[j] += cfx;
-        fy[j] += cfy;
-        fx[i] -= cfx;
-        fy[i] -= cfy;
-        largest = delta > largest ? delta : largest;
+        c.reach = view.reach(i, j);
+        c.law = view.pair(i, j);
+        return c;
+    };
+    auto add = [&](std::size_t q, const PairOut& o) {
+        const std::uint32_t p = touching[q], i = first[p], j = second[p];
+        if (o.delta >= view.pair_limit(i, j)) report_overlap(i, j, o.delta);  // >=: coinciding centres have no normal
+        if constexpr (Friction) {
+            xi[p] = o.xi;
+            tq[i] -= o.ft * view.radius(i);
+            tq[j] -= o.ft * view.radius(j);
+        }
+        fx[j] += o.fx;
+        fy[j] += o.fy;
+        fx[i] -= o.fx;
+        fy[i] -= o.fy;
+        largest = o.delta > largest ? o.delta : largest;
+    };
+    if constexpr (batched) {
+        PairIn common{};  // the reach and law of every pair, unless each has its own
+        if constexpr (!S::per_pair) common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
+        PairBatch& b = *batch_;
+        for (std::size_t q0 = 0; q0 < m; q0 += PairBatch::capacity) {
+            const std::size_t c = std::min(PairBatch::capacity, m - q0);
+            for (std::size_t q = 0; q < c; ++q) b.put<Friction, S::per_pair>(q, gather(q0 + q));
+            pair_contacts<Friction, S::per_pair>(c, b, common, ratios, xi_dt);
+            for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
+        }
+    } else {
+        for (std::size_t q = 0; q < m; ++q) add(q, pair_contact<Friction>(gather(q), ratios, xi_dt));
     }
     worst = largest;
 }
@@ -500,10 +679,9 @@ void Engine::compute_forces(const S& sp) {
     for (std::uint32_t k : near_wall_[2]) wall(k, sp.radius(k) - (y[k] - yb), 0, -1, vb, s_.xi_bottom, n + 2);
     for (std::uint32_t k : near_wall_[3]) wall(k, y[k] + sp.radius(k) - (yb + lid), 0, 1, vb, s_.xi_lid, n + 3);
 
-    const double g = scene_.g;
-    const Grid& grid = scene_.grid;
-    for (std::size_t k = 0; k < n; ++k) {
-        if constexpr (Forcing) {
+    if constexpr (Forcing) {
+        const Grid& grid = scene_.grid;
+        for (std::size_t k = 0; k < n; ++k) {
             long ci, cj;
             grid.cell(x[k], y[k], yb, ci, cj);
             if (grid.inside(ci, cj)) {
@@ -512,23 +690,24 @@ void Engine::compute_forces(const S& sp) {
                 fy[k] += cell_force_[2 * c + 1];
             }
         }
-        // Forces to accelerations, gravity last.
-        const double im = sp.inv_mass(k);
-        fx[k] *= im;
-        fy[k] = fy[k] * im - g;
-        if constexpr (Friction) tq[k] *= sp.inv_inertia(k);
     }
+    to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);
     stats_.max_overlap = worst;
 }
 
 void Engine::frame(float* out, bool velocities) const {
-    const std::size_t f = velocities ? 4 : 2;
-    for (std::size_t k = 0; k < n_; ++k) {
-        out[f * k] = static_cast<float>(s_.x[k]);
-        out[f * k + 1] = static_cast<float>(s_.y[k]);
-        if (velocities) {
-            out[f * k + 2] = static_cast<float>(s_.vx[k]);
-            out[f * k + 3] = static_cast<float>(s_.vy[k]);
+    // One loop per layout, each with a constant stride, which GCC vectorises.
+    if (velocities) {
+        for (std::size_t k = 0; k < n_; ++k) {
+            out[4 * k] = static_cast<float>(s_.x[k]);
+            out[4 * k + 1] = static_cast<float>(s_.y[k]);
+            out[4 * k + 2] = static_cast<float>(s_.vx[k]);
+            out[4 * k + 3] = static_cast<float>(s_.vy[k]);
+        }
+    } else {
+        for (std::size_t k = 0; k < n_; ++k) {
+            out[2 * k] = static_cast<float>(s_.x[k]);
+            out[2 * k + 1] = static_cast<float>(s_.y[k]);
         }
     }
 }

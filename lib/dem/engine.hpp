@@ -5,6 +5,7 @@
 // loop, chosen once per run() call, so the inner loop carries no branch or
 // look-up for physics the scene does not have.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct RunStats {
 namespace detail {
 struct OneSpecies;   // the parameter views of engine.cpp, one per variant
 struct ManySpecies;
+struct PairBatch;    // scratch of the frictional contacts
 }  // namespace detail
 
 class Engine {
@@ -124,8 +126,10 @@ private:
     std::vector<double> cell_force_;
     // Scratch: predicted velocities and spins for the dashpots.
     std::vector<double> vpx_, vpy_, wp_;
-    // Scratch of pair_forces: the listed pairs that touch.
+    // Scratch of pair_forces: the listed pairs that touch, and (friction)
+    // the batch their law runs over.
     std::vector<std::uint32_t> touching_;
+    std::unique_ptr<detail::PairBatch, void (*)(detail::PairBatch*)> batch_;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
     // Disks near the left, right, bottom and lid walls at the last list
     // build, the steps since, and the most steps before the bottom could

@@ -19,11 +19,14 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
     for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
     column_of_.assign(n, 0);
     column_start_.assign(columns_ + 1, 0);
-    start_.assign(n + 1, 0);
+    counts_.assign(2 * (n + 1), 0);
     // A disk has at most ~6 near neighbours at contact; reserve for a
     // generous skin so that the step loop does not allocate.
-    xs_.assign(n, 0);
-    ys_.assign(n, 0);
+    // The sorted positions, each column followed by a sentinel (y = +inf)
+    // that ends every sweep of it without a bounds check.
+    xs_.assign(n + columns_, 0);
+    ys_.assign(n + columns_, 0);
+    ids_.assign(n + columns_, 0);
     for (auto* v : {&first_, &second_, &sorted_first_, &sorted_second_}) {
         v->clear();
         v->reserve(12 * n);
@@ -41,26 +44,36 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
 
 namespace {
 
-// Whether some disk moved more than sqrt(limit2); `!(a <= b)` so that a NaN
-// position counts too and forces the build that reports it. (A running
-// std::max would drop the NaN: max(worst, NaN) is worst.) The count is
-// summed in doubles (exact below 2^53), which GCC vectorises, where a sum of
-// bools it does not. Restrict parameters so that it needs no alias check.
+// Whether some disk moved more than sqrt(limit2). Restrict parameters so
+// that it needs no alias check.
 bool some_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
                 const double* __restrict x0, const double* __restrict y0, double limit2) {
     double moved = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-        const double dx = x[k] - x0[k], dy = y[k] - y0[k];
-        moved += dx * dx + dy * dy <= limit2 ? 0.0 : 1.0;
-    }
+    for (std::size_t k = 0; k < n; ++k) moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2);
     return moved > 0;
+}
+
+// The first disk with a non-finite coordinate, or all_finite. x - x is 0
+// for a finite x and NaN otherwise, so one sum over the disks, which GCC
+// vectorises, answers for them all; only a bed that has blown up is looked
+// at disk by disk.
+std::size_t first_non_finite(std::size_t n, const double* __restrict x, const double* __restrict y) {
+    double bad = 0;
+    for (std::size_t k = 0; k < n; ++k) bad += (x[k] - x[k]) + (y[k] - y[k]) == 0 ? 0.0 : 1.0;
+    if (bad == 0) return Neighbours::all_finite;
+    for (std::size_t k = 0; k < n; ++k)
+        if (!std::isfinite(x[k]) || !std::isfinite(y[k])) return k;
+    return Neighbours::all_finite;
 }
 
 }  // namespace
 
 std::size_t Neighbours::update(const double* x, const double* y) {
-    if (builds_ == 0 || some_moved(n_, x, y, x0_.data(), y0_.data(), half_skin2_)) return build(x, y);
-    return all_finite;
+    return update(x, y, some_moved(n_, x, y, x0_.data(), y0_.data(), half_skin2_));
+}
+
+std::size_t Neighbours::update(const double* x, const double* y, bool moved) {
+    return builds_ == 0 || moved ? build(x, y) : all_finite;
 }
 
 void Neighbours::sort_into_columns(const double* x, const double* y) {
@@ -94,13 +107,13 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
     // and through `this` every candidate reloaded every array's address.
     const double* __restrict xs = xs_.data();
     const double* __restrict ys = ys_.data();
-    const std::uint32_t* __restrict order = order_.data();
+    const std::uint32_t* __restrict ids = ids_.data();
     std::size_t lo = b0, m = swept_;
     for (std::size_t a = a0; a < a1; ++a) {
-        const std::uint32_t i = order[a];
+        const std::uint32_t i = ids[a];
         const double xi = xs[a], yi = ys[a], yhi = yi + reach;
         if (!same)
-            while (lo < b1 && ys[lo] < yi - reach) ++lo;
+            while (ys[lo] < yi - reach) ++lo;  // the sentinel stops it
         std::size_t b = same ? a + 1 : lo;
         if (swept_first_.size() < m + (b1 - b)) {  // room for every candidate, so that the loop need not check
             swept_first_.resize(2 * (m + (b1 - b)));
@@ -110,12 +123,12 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
         std::uint32_t* __restrict ss = swept_second_.data();
         // Every candidate is written and kept by advancing m: whether a
         // candidate is in reach is a coin toss the branch predictor loses.
-        for (; b < b1 && ys[b] < yhi; ++b) {
-            const std::uint32_t j = order[b];
+        // The pair goes in as found; sort_pairs orders its two disks, for
+        // the candidates kept only.
+        for (; ys[b] < yhi; ++b) {
             const double dx = xs[b] - xi, dy = ys[b] - yi;
-            const std::uint32_t lo_ij = i ^ ((i ^ j) & -std::uint32_t{j < i});  // min and max without a branch
-            sf[m] = lo_ij;
-            ss[m] = lo_ij ^ i ^ j;
+            sf[m] = i;
+            ss[m] = ids[b];
             m += dx * dx + dy * dy < r2;
         }
     }
@@ -123,16 +136,34 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
 }
 
 void Neighbours::sort_pairs() {
-    // Canonical (first, second) order by two stable counting sorts, by
-    // second then by first: O(N + pairs) and no data-dependent branch.
+    // Each pair as (lower, higher) index, then the canonical (first, second)
+    // order by two stable counting sorts, by second then by first: O(N +
+    // pairs) and no data-dependent branch. Both histograms are counted in
+    // the one pass that orders the pairs' disks.
     const std::size_t m = swept_;
     const std::size_t n = n_;
-    std::uint32_t* __restrict start = start_.data();  // a local: see add_pairs
-    auto counting_sort = [&](const std::uint32_t* __restrict key, const std::uint32_t* __restrict other,
-                             std::uint32_t* __restrict key_out, std::uint32_t* __restrict other_out) {
-        std::fill(start, start + n + 1, 0);
-        for (std::size_t p = 0; p < m; ++p) ++start[key[p] + 1];
-        for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
+    // Locals: see add_pairs.
+    std::uint32_t* __restrict sf = swept_first_.data();
+    std::uint32_t* __restrict ss = swept_second_.data();
+    std::uint32_t* __restrict start_first = counts_.data();
+    std::uint32_t* __restrict start_second = start_first + n + 1;
+    std::fill(start_first, start_first + 2 * (n + 1), 0);
+    for (std::size_t p = 0; p < m; ++p) {
+        const std::uint32_t i = sf[p], j = ss[p];
+        const std::uint32_t lo = i ^ ((i ^ j) & -std::uint32_t{j < i});  // min and max without a branch
+        const std::uint32_t hi = lo ^ i ^ j;
+        sf[p] = lo;
+        ss[p] = hi;
+        ++start_first[lo + 1];
+        ++start_second[hi + 1];
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        start_first[k + 1] += start_first[k];
+        start_second[k + 1] += start_second[k];
+    }
+    auto scatter = [m](std::uint32_t* __restrict start, const std::uint32_t* __restrict key,
+                       const std::uint32_t* __restrict other, std::uint32_t* __restrict key_out,
+                       std::uint32_t* __restrict other_out) {
         for (std::size_t p = 0; p < m; ++p) {
             const std::uint32_t slot = start[key[p]]++;
             key_out[slot] = key[p];
@@ -141,10 +172,10 @@ void Neighbours::sort_pairs() {
     };
     sorted_second_.resize(m);
     sorted_first_.resize(m);
-    counting_sort(swept_second_.data(), swept_first_.data(), sorted_second_.data(), sorted_first_.data());
+    scatter(start_second, ss, sf, sorted_second_.data(), sorted_first_.data());
     first_.resize(m);
     second_.resize(m);
-    counting_sort(sorted_first_.data(), sorted_second_.data(), first_.data(), second_.data());
+    scatter(start_first, sorted_first_.data(), sorted_second_.data(), first_.data(), second_.data());
 }
 
 void Neighbours::carry_history() {
@@ -162,8 +193,7 @@ void Neighbours::carry_history() {
 }
 
 std::size_t Neighbours::build(const double* x, const double* y) {
-    for (std::size_t k = 0; k < n_; ++k)
-        if (!std::isfinite(x[k]) || !std::isfinite(y[k])) return k;
+    if (const std::size_t bad = first_non_finite(n_, x, y); bad != all_finite) return bad;
     ++builds_;
     if (history_) {
         first_.swap(old_first_);
@@ -172,14 +202,21 @@ std::size_t Neighbours::build(const double* x, const double* y) {
     }
     swept_ = 0;
     sort_into_columns(x, y);
-    for (std::size_t a = 0; a < n_; ++a) {
-        xs_[a] = x[order_[a]];
-        ys_[a] = y[order_[a]];
-    }
+    // Column c at slots column_start_[c] + c on, its sentinel after it.
     for (int c = 0; c < columns_; ++c) {
-        add_pairs(column_start_[c], column_start_[c + 1], column_start_[c], column_start_[c + 1], true);
-        if (c + 1 < columns_)
-            add_pairs(column_start_[c], column_start_[c + 1], column_start_[c + 1], column_start_[c + 2], false);
+        for (std::size_t a = column_start_[c]; a < column_start_[c + 1]; ++a) {
+            const std::uint32_t k = order_[a];
+            xs_[a + c] = x[k];
+            ys_[a + c] = y[k];
+            ids_[a + c] = k;
+        }
+        ys_[column_start_[c + 1] + c] = INFINITY;
+    }
+    auto slot = [&](int c) { return column_start_[c] + c; };
+    for (int c = 0; c < columns_; ++c) {
+        const std::size_t end = column_start_[c + 1] + c;
+        add_pairs(slot(c), end, slot(c), end, true);
+        if (c + 1 < columns_) add_pairs(slot(c), end, slot(c + 1), column_start_[c + 2] + c + 1, false);
     }
     sort_pairs();
     if (history_) carry_history();

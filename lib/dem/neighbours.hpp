@@ -37,6 +37,18 @@ public:
     // Rebuilds when needed (a non-finite position always asks for one).
     // Returns the index of a disk with a non-finite position, or all_finite.
     std::size_t update(const double* x, const double* y);
+    // The same, for a caller that measured the displacements itself, as the
+    // integrator does in its drift (Engine::run): `moved` is whether some
+    // disk's displaced(x - x0, y - y0, trigger2()) is 1.
+    std::size_t update(const double* x, const double* y, bool moved);
+    // 1 if a disk displaced by (dx, dy) since the last build asks for a
+    // rebuild, else 0, as a double so that a sum of them vectorises (exact
+    // below 2^53). `!(d2 <= limit2)`: a NaN position counts too and forces
+    // the build that reports it (a running max would drop the NaN).
+    static double displaced(double dx, double dy, double limit2) { return dx * dx + dy * dy <= limit2 ? 0.0 : 1.0; }
+    const double* x0() const { return x0_.data(); }  // positions at the last build
+    const double* y0() const { return y0_.data(); }
+    double trigger2() const { return half_skin2_; }   // (skin/2)^2
     // Builds the list; same return value as update().
     std::size_t build(const double* x, const double* y);
     std::int64_t builds() const { return builds_; }
@@ -68,13 +80,14 @@ private:
     std::vector<double> xi_;
     std::vector<double> x0_, y0_;                // positions at the last build
     std::vector<std::uint32_t> order_;           // disks sorted by (column, y)
-    std::vector<double> xs_, ys_;                // their positions in that order
+    std::vector<double> xs_, ys_;                // their positions in that order, and their
+    std::vector<std::uint32_t> ids_;             // indices, each column ended by a sentinel
     std::vector<int> column_of_;                 // column of each disk at this build
     std::vector<std::size_t> column_start_;      // ranges of order_ per column
     // Scratch of a build: the sweep's pairs (swept_ of them) before sorting,
-    // the counting sorts' offsets and intermediate order, and (history) the
+    // the counting sorts' counts and intermediate order, and (history) the
     // previous list.
-    std::vector<std::uint32_t> swept_first_, swept_second_, start_, sorted_first_, sorted_second_;
+    std::vector<std::uint32_t> swept_first_, swept_second_, counts_, sorted_first_, sorted_second_;
     std::size_t swept_ = 0;
     std::vector<std::uint32_t> old_first_, old_second_;
     std::vector<double> old_xi_;
