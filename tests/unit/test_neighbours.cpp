@@ -4,8 +4,8 @@
 //    SPEC §3's normal law over every pair and wall. A pair in contact that
 //    were missing from the list would lack its force.
 // 2. Neighbours itself, driven by random motion: every pair closer than the
-//    cutoff is listed, after every update, whether or not it rebuilt; the
-//    tangential history of a pair survives a rebuild.
+//    cutoff is listed, in canonical order, after every update, whether or
+//    not it rebuilt; the tangential history of a pair survives a rebuild.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -148,6 +148,12 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
             for (std::size_t p = 0; p < nb.pairs(); ++p) {
                 const std::uint32_t i = nb.first()[p], j = nb.second()[p];
                 malformed += !(i < j && j < n) || listed[i * n + j]++ != 0;  // ordered, no duplicates
+                // In canonical (first, second) order: the force sums, and so
+                // the trajectory, depend on it (neighbours.hpp).
+                if (p > 0) {
+                    const std::uint32_t pi = nb.first()[p - 1], pj = nb.second()[p - 1];
+                    malformed += !(pi < i || (pi == i && pj < j));
+                }
             }
             for (std::uint32_t i = 0; i < n; ++i)
                 for (std::uint32_t j = i + 1; j < n; ++j)
@@ -171,6 +177,17 @@ TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") 
     REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
     y[1] = std::nan("");
     CHECK(nb.update(x.data(), y.data()) == 1);
+    // An infinity counts too, and the first bad disk is the one named.
+    y[1] = 1;
+    x[2] = -INFINITY;
+    CHECK(nb.build(x.data(), y.data()) == 2);
+    x[0] = INFINITY;
+    CHECK(nb.build(x.data(), y.data()) == 0);
+    // The update that measured the displacements itself (Engine::run) must
+    // be told a disk moved: a NaN counts as moved (Neighbours::displaced).
+    CHECK(vt::Neighbours::displaced(std::nan(""), 0, 1) == 1);
+    CHECK(vt::Neighbours::displaced(0.1, 0.1, 1) == 0);
+    CHECK(nb.update(x.data(), y.data(), true) == 0);
 }
 
 TEST_CASE("neighbours: disks pushed past a side wall are in the edge column", "[dem][neighbours]") {
