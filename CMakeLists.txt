@@ -44,8 +44,11 @@ add_library(vibrotemp STATIC ${VT_LIB_SOURCES})
 # The engine's loops vectorise only if sqrt need not set errno and a
 # comparison or the Coulomb cap's division may be computed for every lane
 # (no FP traps): nothing reads errno or FP exception flags, and the values
-# are unchanged (IEEE sqrt and division are exact, no reassociation).
+# are unchanged (IEEE sqrt and division are exact, no reassociation). The
+# test of the batched contact law instantiates it too, and must compile it
+# as the engine does.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/lib/dem/engine.cpp ${CMAKE_SOURCE_DIR}/lib/dem/neighbours.cpp
+  ${CMAKE_SOURCE_DIR}/tests/unit/test_pair_law.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(vibrotemp PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vibrotemp PUBLIC Eigen3::Eigen GSL::gsl Boost::program_options)

@@ -38,13 +38,16 @@ struct RunStats {
 namespace detail {
 struct OneSpecies;   // the parameter views of engine.cpp, one per variant
 struct ManySpecies;
-struct PairBatch;    // scratch of the frictional contacts
 }  // namespace detail
+struct PairBatch;  // dem/pair_law.hpp
 
 class Engine {
 public:
     // `forced`: cells with an external force (probe); empty for dem.
     explicit Engine(const Scene& scene, std::vector<ForceCell> forced = {});
+    ~Engine();  // in engine.cpp, where PairBatch is complete
+    Engine(Engine&&) noexcept;
+    Engine& operator=(Engine&&) noexcept;
 
     // Disks on a lattice above the bottom in random order, small random
     // velocities, t = 0 (SPEC §3). Called by the constructor with the
@@ -129,7 +132,7 @@ private:
     // Scratch of pair_forces: the listed pairs that touch, and (friction)
     // the batch their law runs over.
     std::vector<std::uint32_t> touching_;
-    std::unique_ptr<detail::PairBatch, void (*)(detail::PairBatch*)> batch_;
+    std::unique_ptr<PairBatch> batch_;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
     // Disks near the left, right, bottom and lid walls at the last list
     // build, the steps since, and the most steps before the bottom could

@@ -1,0 +1,119 @@
+#pragma once
+// The contact evaluator of the DEM (SPEC section 3), shared by disk-disk and
+// disk-wall contacts, and its batched form for disk-disk contacts: the law
+// over many contacts at once, in vector registers (Engine::pair_forces).
+// Sign conventions in laws.hpp.
+#include <cmath>
+#include <cstddef>
+
+#include "dem/laws.hpp"
+
+namespace vt {
+
+// The contact evaluator shared by disk-disk and disk-wall contacts (sign
+// conventions in laws.hpp). dv*: relative velocity j - i, predicted (p) and
+// at the half step (h); spin*: w_i r_i + w_j r_j likewise. Returns the force
+// on j in (fx, fy) and F_t (the torque on each body is -F_t r).
+template <bool Friction>
+inline void contact(double delta, double nx, double ny, double dvxp, double dvyp, double spinp, double dvxh,
+                    double dvyh, double spinh, const NormalLaw& normal, const CoulombLaw& coulomb, double xi_dt,
+                    double* xi, double& fx, double& fy, double& ft) {
+    const double fn = normal.force(delta, dvxp * nx + dvyp * ny);
+    fx = fn * nx;
+    fy = fn * ny;
+    if constexpr (Friction) {
+        const double tx = -ny, ty = nx;
+        const double vtp = dvxp * tx + dvyp * ty - spinp, vth = dvxh * tx + dvyh * ty - spinh;
+        ft = coulomb.force(*xi, vth, vtp, fn, xi_dt);
+        fx += ft * tx;
+        fy += ft * ty;
+    } else {
+        (void)dvxh, (void)dvyh, (void)spinp, (void)spinh, (void)coulomb, (void)xi_dt, (void)xi;
+        ft = 0;
+    }
+}
+
+// One disk-disk contact: what the law needs (the separation (dx, dy) =
+// x_j - x_i, the relative velocities and spins as contact() takes them, the
+// spring, the reach and the law) and what it gives (the overlap, the force
+// on j and the updated spring).
+struct PairIn {
+    double dx, dy, dvxp, dvyp, spinp, dvxh, dvyh, spinh, xi, reach;
+    NormalLaw law;
+};
+struct PairOut {
+    double delta, fx, fy, ft, xi;
+};
+
+template <bool Friction>
+inline PairOut pair_contact(const PairIn& c, const CoulombLaw& ratios, double xi_dt) {
+    const double dist = std::sqrt(c.dx * c.dx + c.dy * c.dy), inv = 1 / dist;
+    const double nx = c.dx * inv, ny = c.dy * inv;
+    PairOut o;
+    o.delta = c.reach - dist;
+    if constexpr (Friction) {
+        const CoulombLaw cl{ratios.kt * c.law.k, ratios.etat * c.law.eta, ratios.mu};
+        o.xi = c.xi;
+        contact<true>(o.delta, nx, ny, c.dvxp, c.dvyp, c.spinp, c.dvxh, c.dvyh, c.spinh, c.law, cl, xi_dt, &o.xi,
+                      o.fx, o.fy, o.ft);
+    } else {
+        o.xi = 0;
+        contact<false>(o.delta, nx, ny, c.dvxp, c.dvyp, 0, 0, 0, 0, c.law, ratios, 0, nullptr, o.fx, o.fy, o.ft);
+    }
+    return o;
+}
+
+// Up to `capacity` contacts, one array per quantity, so that the law runs
+// over them in vector registers (pair_contacts). Arrays of fixed size in
+// one object: every quantity of contact q is at a constant offset from one
+// address, where separate buffers would need a register each and the
+// gathering and adding loops ran out of them. The reach and law are stored
+// only when each pair has its own (PerPair).
+struct PairBatch {
+    static constexpr std::size_t capacity = 64;
+    double dx[capacity], dy[capacity], dvxp[capacity], dvyp[capacity], spinp[capacity], dvxh[capacity],
+        dvyh[capacity], spinh[capacity], xi[capacity], reach[capacity], k[capacity], eta[capacity],
+        delta[capacity], fx[capacity], fy[capacity], ft[capacity];
+    template <bool Friction, bool PerPair>
+    void put(std::size_t q, const PairIn& c) {
+        dx[q] = c.dx, dy[q] = c.dy, dvxp[q] = c.dvxp, dvyp[q] = c.dvyp;
+        if constexpr (Friction) spinp[q] = c.spinp, dvxh[q] = c.dvxh, dvyh[q] = c.dvyh, spinh[q] = c.spinh, xi[q] = c.xi;
+        if constexpr (PerPair) reach[q] = c.reach, k[q] = c.law.k, eta[q] = c.law.eta;
+    }
+    // `common`: the reach and law when not PerPair.
+    template <bool Friction, bool PerPair>
+    PairIn in(std::size_t q, const PairIn& common) const {
+        PairIn c = common;
+        c.dx = dx[q], c.dy = dy[q], c.dvxp = dvxp[q], c.dvyp = dvyp[q];
+        if constexpr (Friction) c.spinp = spinp[q], c.dvxh = dvxh[q], c.dvyh = dvyh[q], c.spinh = spinh[q], c.xi = xi[q];
+        if constexpr (PerPair) c.reach = reach[q], c.law = {k[q], eta[q]};
+        return c;
+    }
+    template <bool Friction>
+    void put(std::size_t q, const PairOut& o) {
+        delta[q] = o.delta, fx[q] = o.fx, fy[q] = o.fy;
+        if constexpr (Friction) ft[q] = o.ft, xi[q] = o.xi;
+    }
+    template <bool Friction>
+    PairOut out(std::size_t q) const {
+        PairOut o{delta[q], fx[q], fy[q], 0, 0};
+        if constexpr (Friction) o.ft = ft[q], o.xi = xi[q];
+        return o;
+    }
+};
+
+// pair_contact() over the first m contacts of a batch, contact by contact
+// with nothing carried from one to the next, so that GCC vectorises it.
+// Compiled for AVX2 too, chosen at run time; no FMA, so the bits are those
+// of the scalar evaluation.
+template <bool Friction, bool PerPair>
+__attribute__((target_clones("avx2", "default"))) void pair_contacts(std::size_t m, PairBatch& b,
+                                                                     const PairIn& common,
+                                                                     const CoulombLaw& ratios, double xi_dt) {
+    const PairIn c = common;
+    const CoulombLaw rs = ratios;
+    for (std::size_t q = 0; q < m; ++q)
+        b.put<Friction>(q, pair_contact<Friction>(b.in<Friction, PerPair>(q, c), rs, xi_dt));
+}
+
+}  // namespace vt

@@ -1,0 +1,109 @@
+// The contact evaluator alone (lib/dem/pair_law.hpp): its sign conventions
+// on contacts worked out by hand, and its batched form, which must give the
+// bits of the one-contact form whatever the vector width the machine picks
+// (the trajectory is pinned bit for bit: tests/data/dem-golden.md5).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "dem/pair_law.hpp"
+#include "rng.hpp"
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+vt::PairIn random_contact(vt::Rng& rng) {
+    vt::PairIn c{};
+    const double angle = 2 * M_PI * rng.uniform(), dist = 0.8 + 0.25 * rng.uniform();  // some not touching
+    c.dx = dist * std::cos(angle);
+    c.dy = dist * std::sin(angle);
+    c.dvxp = 10 * (rng.uniform() - 0.5);
+    c.dvyp = 10 * (rng.uniform() - 0.5);
+    c.spinp = 10 * (rng.uniform() - 0.5);
+    c.dvxh = 10 * (rng.uniform() - 0.5);
+    c.dvyh = 10 * (rng.uniform() - 0.5);
+    c.spinh = 10 * (rng.uniform() - 0.5);
+    c.xi = 0.01 * (rng.uniform() - 0.5);
+    c.reach = 1;
+    c.law = {3000 * (0.5 + rng.uniform()), 6 * (0.5 + rng.uniform())};
+    return c;
+}
+
+// Every contact of a batch of m, through pair_contacts(), against
+// pair_contact() one contact at a time.
+template <bool Friction, bool PerPair>
+void check_batch(std::size_t m, std::uint64_t seed) {
+    vt::Rng rng(seed);
+    const vt::CoulombLaw ratios{0.5, 0.25, 0.5};
+    const double xi_dt = 8e-4;
+    vt::PairIn common{};
+    common.reach = 1;
+    common.law = {3000, 6};
+    std::vector<vt::PairIn> in(m);
+    vt::PairBatch batch;
+    for (std::size_t q = 0; q < m; ++q) {
+        in[q] = random_contact(rng);
+        if (!PerPair) in[q].reach = common.reach, in[q].law = common.law;
+        batch.put<Friction, PerPair>(q, in[q]);
+    }
+    vt::pair_contacts<Friction, PerPair>(m, batch, common, ratios, xi_dt);
+    std::size_t differ = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+        const vt::PairOut want = vt::pair_contact<Friction>(in[q], ratios, xi_dt), got = batch.out<Friction>(q);
+        differ += !same_bits(want.delta, got.delta) || !same_bits(want.fx, got.fx) || !same_bits(want.fy, got.fy);
+        if (Friction) differ += !same_bits(want.ft, got.ft) || !same_bits(want.xi, got.xi);
+    }
+    INFO(m << " contacts, friction " << Friction << ", a law per pair " << PerPair);
+    CHECK(differ == 0);
+}
+
+}  // namespace
+
+TEST_CASE("pair law: a head-on frictionless contact", "[dem][pair_law]") {
+    // j to the right of i, overlapping by 0.1, approaching at 2: the spring
+    // and the dashpot both push j to the right, F_n = k delta + 2 eta.
+    vt::PairIn c{};
+    c.dx = 0.9;
+    c.dvxp = -2;
+    c.reach = 1;
+    c.law = {3000, 6};
+    const vt::PairOut o = vt::pair_contact<false>(c, {0, 0, 0}, 0);
+    CHECK(o.delta == Approx(0.1));
+    CHECK(o.fx == Approx(3000 * 0.1 + 6 * 2));
+    CHECK(o.fy == 0);
+    CHECK(o.ft == 0);
+}
+
+TEST_CASE("pair law: a sliding contact is capped at mu F_n and its spring truncated", "[dem][pair_law]") {
+    // j above i, overlapping by 0.01 at rest along the normal; the contact
+    // point of j moves at -5 along the tangent t = (-n_y, n_x) = (-1, 0),
+    // that is at +5 along x. The trial force -k_t xi - eta_t v_t is far
+    // beyond mu F_n, so F_t = mu F_n against the slip: +mu F_n along t,
+    // -mu F_n along x; and xi = -F_t / k_t.
+    vt::PairIn c{};
+    c.dy = 0.99;
+    c.dvxp = c.dvxh = 5;
+    c.reach = 1;
+    c.law = {3000, 6};
+    const vt::CoulombLaw ratios{2.0 / 7, 0.5, 0.5};
+    const vt::PairOut o = vt::pair_contact<true>(c, ratios, 1e-3);
+    const double fn = 3000 * 0.01;
+    CHECK(o.fy == Approx(fn));
+    CHECK(o.ft == Approx(0.5 * fn));
+    CHECK(o.fx == Approx(-0.5 * fn));
+    CHECK(o.xi == Approx(-o.ft / (ratios.kt * 3000)));
+}
+
+TEST_CASE("pair law: the batch gives the bits of one contact at a time", "[dem][pair_law]") {
+    // Counts that leave every remainder of a 2- and a 4-wide loop, and a
+    // full batch.
+    for (std::size_t m : {std::size_t{1}, std::size_t{3}, std::size_t{6}, std::size_t{61}, vt::PairBatch::capacity}) {
+        check_batch<false, false>(m, m);
+        check_batch<false, true>(m, m + 1);
+        check_batch<true, false>(m, m + 2);
+        check_batch<true, true>(m, m + 3);
+    }
+}
