@@ -7,14 +7,22 @@
 
 namespace vt {
 
-InputFile::InputFile(const std::string& path) : f_(nullptr), name_(path) {
+InputFile::InputFile(const std::string& path, bool large_buffer) : f_(nullptr), name_(path) {
+    constexpr std::size_t large = std::size_t{1} << 20;
     if (path == "-") {
         f_ = stdin;
         name_ = "<stdin>";
+        // stdin outlives this object, so its buffer is static, as stdout's
+        // is (buffer_stream_stdout).
+        static char stdin_buffer[large];
+        if (large_buffer) std::setvbuf(f_, stdin_buffer, _IOFBF, large);
         return;
     }
     f_ = std::fopen(path.c_str(), "rb");
     if (!f_) throw InputError(path + ": cannot open: " + std::strerror(errno));
+    if (!large_buffer) return;
+    buffer_.reset(new char[large]);
+    std::setvbuf(f_, buffer_.get(), _IOFBF, large);
 }
 
 InputFile::~InputFile() {

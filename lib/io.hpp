@@ -1,6 +1,7 @@
 #pragma once
 // Small I/O helpers shared by the stream and table readers.
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,7 +11,11 @@ namespace vt {
 // destruction. Throws InputError naming the path if it cannot be opened.
 class InputFile {
 public:
-    explicit InputFile(const std::string& path);
+    // `large_buffer`: read 1 MiB at a time rather than stdio's 4 KiB. The
+    // trajectory readers take ~1 kB frames from a pipe that dem fills 1 MiB
+    // at a time (buffer_stream_stdout): with 4 KiB reads cellify spent 0.08
+    // of its 0.19 CPU seconds in read(2), with 1 MiB 0.02 of 0.10.
+    explicit InputFile(const std::string& path, bool large_buffer = false);
     ~InputFile();
     InputFile(const InputFile&) = delete;
     InputFile& operator=(const InputFile&) = delete;
@@ -20,6 +25,7 @@ public:
 private:
     std::FILE* f_;
     std::string name_;
+    std::unique_ptr<char[]> buffer_;  // a file's large buffer, freed after it is closed
 };
 
 // Reads text lines with a bounded length (hostile input must not make us

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
             "input", po::value<std::string>()->default_value("-"), "trajectory (also positional; - is stdin)");
         po::variables_map vm;
         if (!vt::parse_options(argc, argv, desc, {}, {"input", 1}, vm)) return 0;
-        vt::InputFile file(vm["input"].as<std::string>());
+        vt::InputFile file(vm["input"].as<std::string>(), true);
         vt::TrajectoryReader in(file.get(), file.name(), vm["allow-truncated"].as<bool>());
         const auto w = in.meta().header.find("width");
         if (!w) throw vt::InputError(file.name() + ": the header has no 'width'; bedstats needs the vessel width");

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
             throw vt::InputError("--checkpoint-every needs --checkpoint FILE and a time > 0");
 
         const auto start = std::chrono::steady_clock::now();
-        vt::InputFile in(input);
+        vt::InputFile in(input, true);
         vt::CountSummary summary;
         std::optional<vt::Counts> counts =
             vt::count_checkpointed(in.get(), in.name(), opt, vm.count("allow-truncated") > 0, ck, summary);

@@ -414,10 +414,11 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
 // same order whatever the path: gather what the law needs, apply the law
 // (pair_contact), add the forces to the disks.
 //
-// With friction the law runs over a batch of all the contacts at once, in
-// vector registers (pair_contacts), between a gathering and an adding pass:
-// measured, that makes the frictional step 6 % faster with AVX2, while the
-// frictionless law is too short to pay for the extra passes (8 % slower).
+// With friction the law runs over batches of the contacts, in vector
+// registers (pair_contacts), between a gathering and an adding pass. That
+// pays where the law is long and the CPU has AVX2 (docs/performance.md,
+// session 4); the frictionless law is too short to pay for the extra passes
+// (the same time, more instructions), so it runs inline, contact by contact.
 template <class S, bool Friction>
 void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
                          double& worst) {
