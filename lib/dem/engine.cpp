@@ -61,6 +61,34 @@ constexpr double escape_height_diameters = 1000;
 // Verlet skin, in units of the largest diameter.
 constexpr double default_skin_diameters = 0.5;
 
+// The external force of each disk's cell (probe), from `table`: (fx, fy)
+// of 0-based cell c at 2 (c + 1), and a zero force at 0 for a disk outside
+// the grid, so that every disk adds one entry, without a branch. The cell is
+// that of Grid::cell, floor(x / ell), with the quotient clamped to
+// [-1, cells] first: that keeps inside and outside apart, and the
+// truncation that gives floor cannot overflow. Adding the zero is exact: a
+// force sum that starts at +0 is never -0. The cells are found in a sweep
+// that GCC vectorises (`&`, not `&&`: no control flow), the forces added in
+// a second one. Compiled for AVX2 too.
+__attribute__((target_clones("avx2", "default"))) void add_cell_forces(
+    std::size_t n, const double* __restrict x, const double* __restrict y, double y_bottom, const Grid& grid,
+    const double* __restrict table, int* __restrict entry, double* __restrict fx, double* __restrict fy) {
+    const double ell = grid.ell, h0 = grid.vessel_frame ? y_bottom : 0;
+    const int nx = grid.nx, ny = grid.ny;
+    const double top_x = nx, top_y = ny;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double qx = std::clamp(x[k] / ell, -1.0, top_x), qy = std::clamp((y[k] - h0) / ell, -1.0, top_y);
+        const int tx = static_cast<int>(qx), ty = static_cast<int>(qy);
+        const int i = tx - (qx < tx), j = ty - (qy < ty);  // floor
+        const bool inside = (i >= 0) & (i < nx) & (j >= 0) & (j < ny);
+        entry[k] = inside ? 1 + i + nx * j : 0;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        fx[k] += table[2 * entry[k]];
+        fy[k] += table[2 * entry[k] + 1];
+    }
+}
+
 // Forces and torques to accelerations, gravity last. Compiled for AVX2
 // too, like the integrator's sweeps below.
 template <bool Friction, class S>
@@ -155,14 +183,17 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
     }
     // External forces per cell (probe): f = (f/mg) m g along (ex, ey).
     const Grid& grid = scene_.grid;
-    if (!forced_.empty()) cell_force_.assign(2 * static_cast<std::size_t>(grid.cells()), 0);
+    if (!forced_.empty()) {
+        cell_force_.assign(2 * (static_cast<std::size_t>(grid.cells()) + 1), 0);
+        cell_entry_.assign(n_, 0);
+    }
     for (const ForceCell& fc : forced_) {
         if (!grid.inside(fc.i, fc.j))
             throw InputError("forced cell (" + std::to_string(fc.i) + "," + std::to_string(fc.j) +
                              ") is outside the " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) + " grid");
         const double f = fc.f_over_mg * scene_.reference_mass() * scene_.g;
-        cell_force_[2 * grid.index(fc.i, fc.j)] += f * fc.ex;
-        cell_force_[2 * grid.index(fc.i, fc.j) + 1] += f * fc.ey;
+        cell_force_[2 * (grid.index(fc.i, fc.j) + 1)] += f * fc.ex;
+        cell_force_[2 * (grid.index(fc.i, fc.j) + 1) + 1] += f * fc.ey;
     }
     skin_ = default_skin_diameters * 2 * max_radius_;
     initialise(scene_.seed);
@@ -567,18 +598,7 @@ void Engine::compute_forces(const S& sp) {
     for (std::uint32_t k : near_wall_[2]) wall(k, sp.radius(k) - (y[k] - yb), 0, -1, vb, s_.xi_bottom, n + 2);
     for (std::uint32_t k : near_wall_[3]) wall(k, y[k] + sp.radius(k) - (yb + lid), 0, 1, vb, s_.xi_lid, n + 3);
 
-    if constexpr (Forcing) {
-        const Grid& grid = scene_.grid;
-        for (std::size_t k = 0; k < n; ++k) {
-            long ci, cj;
-            grid.cell(x[k], y[k], yb, ci, cj);
-            if (grid.inside(ci, cj)) {
-                const int c = grid.index(ci, cj);
-                fx[k] += cell_force_[2 * c];
-                fy[k] += cell_force_[2 * c + 1];
-            }
-        }
-    }
+    if constexpr (Forcing) add_cell_forces(n, x, y, yb, scene_.grid, cell_force_.data(), cell_entry_.data(), fx, fy);
     to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);
     stats_.max_overlap = worst;
 }

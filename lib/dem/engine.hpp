@@ -124,9 +124,12 @@ private:
     // Per species pair (row-major) and per species against walls.
     std::vector<double> k_, eta_, kw_, etaw_;
     double max_radius_ = 0;
-    // External force per cell of the scene grid, as (fx, fy) pairs.
+    // External force per cell of the scene grid, as (fx, fy) pairs, cell c
+    // (0-based) at 2 (c + 1), a zero force at 0, and each disk's entry
+    // (scratch of add_cell_forces).
     std::vector<ForceCell> forced_;
     std::vector<double> cell_force_;
+    std::vector<int> cell_entry_;
     // Scratch: predicted velocities and spins for the dashpots.
     std::vector<double> vpx_, vpy_, wp_;
     // Scratch of pair_forces: the listed pairs that touch, and (friction)
