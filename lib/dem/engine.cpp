@@ -5,6 +5,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "dem/clones.hpp"
 #include "dem/laws.hpp"
 #include "dem/pair_law.hpp"
 #include "errors.hpp"
@@ -70,7 +71,7 @@ constexpr double default_skin_diameters = 0.5;
 // force sum that starts at +0 is never -0. The cells are found in a sweep
 // that GCC vectorises (`&`, not `&&`: no control flow), the forces added in
 // a second one. Compiled for AVX2 too.
-__attribute__((target_clones("avx2", "default"))) void add_cell_forces(
+VT_CLONES void add_cell_forces(
     std::size_t n, const double* __restrict x, const double* __restrict y, double y_bottom, const Grid& grid,
     const double* __restrict table, int* __restrict entry, double* __restrict fx, double* __restrict fy) {
     const double ell = grid.ell, h0 = grid.vessel_frame ? y_bottom : 0;
@@ -92,10 +93,8 @@ __attribute__((target_clones("avx2", "default"))) void add_cell_forces(
 // Forces and torques to accelerations, gravity last. Compiled for AVX2
 // too, like the integrator's sweeps below.
 template <bool Friction, class S>
-__attribute__((target_clones("avx2", "default"))) void to_accelerations(std::size_t n, const S& sp, double g,
-                                                                        double* __restrict fx,
-                                                                        double* __restrict fy,
-                                                                        double* __restrict tq) {
+VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __restrict fx, double* __restrict fy,
+                                double* __restrict tq) {
     const S view = sp;
     for (std::size_t k = 0; k < n; ++k) {
         const double im = view.inv_mass(k);
@@ -107,14 +106,14 @@ __attribute__((target_clones("avx2", "default"))) void to_accelerations(std::siz
 
 // The integrator's sweeps over disks. Restrict parameters (which GCC
 // honours, unlike restrict locals) let them vectorise without run-time alias
-// checks, and each is compiled for AVX2 too, chosen at run time (no FMA: the
+// checks, and each is compiled for AVX2 too, chosen at run time (clones.hpp; the
 // results are those of the SSE2 build, bit for bit).
 //
 // Kick and drift both components, predict the end-of-step velocity v + a dt
 // for the dashpots (second order, where the half-step velocity is first),
 // and, in the same sweep, whether some disk moved far enough from (x0, y0)
 // to ask for a rebuild of the neighbour list (Neighbours::displaced).
-__attribute__((target_clones("avx2", "default"))) bool kick_drift_predict(
+VT_CLONES bool kick_drift_predict(
     std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
     double* __restrict vy, const double* __restrict ax, const double* __restrict ay, double* __restrict px,
     double* __restrict py, const double* __restrict x0, const double* __restrict y0, double limit2) {
@@ -130,16 +129,14 @@ __attribute__((target_clones("avx2", "default"))) bool kick_drift_predict(
     }
     return moved > 0;
 }
-__attribute__((target_clones("avx2", "default"))) void kick_predict(std::size_t n, double h, double* __restrict v,
-                                                                    const double* __restrict a,
-                                                                    double* __restrict predicted) {
+VT_CLONES void kick_predict(std::size_t n, double h, double* __restrict v, const double* __restrict a,
+                            double* __restrict predicted) {
     for (std::size_t k = 0; k < n; ++k) {
         v[k] += h * a[k];
         predicted[k] = v[k] + h * a[k];
     }
 }
-__attribute__((target_clones("avx2", "default"))) void kick(std::size_t n, double h, double* __restrict v,
-                                                            const double* __restrict a) {
+VT_CLONES void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
     for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
 }
 

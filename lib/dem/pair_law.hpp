@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "dem/clones.hpp"
 #include "dem/laws.hpp"
 
 namespace vt {
@@ -104,12 +105,11 @@ struct PairBatch {
 
 // pair_contact() over the first m contacts of a batch, contact by contact
 // with nothing carried from one to the next, so that GCC vectorises it.
-// Compiled for AVX2 too, chosen at run time; no FMA, so the bits are those
-// of the scalar evaluation.
+// Compiled for AVX2 too, chosen at run time (clones.hpp); no FMA, so the
+// bits are those of the scalar evaluation.
 template <bool Friction, bool PerPair>
-__attribute__((target_clones("avx2", "default"))) void pair_contacts(std::size_t m, PairBatch& b,
-                                                                     const PairIn& common,
-                                                                     const CoulombLaw& ratios, double xi_dt) {
+VT_CLONES void pair_contacts(std::size_t m, PairBatch& b, const PairIn& common, const CoulombLaw& ratios,
+                             double xi_dt) {
     const PairIn c = common;
     const CoulombLaw rs = ratios;
     for (std::size_t q = 0; q < m; ++q)
