@@ -83,6 +83,7 @@ void Neighbours::save(CheckpointWriter& w) const {
     if (history_) w.array("nb.xi", xi_);
     w.array("nb.x0", x0_);
     w.array("nb.y0", y0_);
+    w.array("nb.skin", skin_);
     w.array("nb.order", order_);
 }
 
@@ -93,7 +94,14 @@ void Neighbours::restore(const CheckpointReader& r) {
     if (history_) r.array("nb.xi", xi_, first_.size());
     r.array("nb.x0", x0_, n_);
     r.array("nb.y0", y0_, n_);
+    r.array("nb.skin", skin_, n_);
     r.array("nb.order", order_, n_);
+    for (std::size_t k = 0; k < n_; ++k) {
+        // A skin beyond the columns' width would lose pairs (configure).
+        if (!(skin_[k] >= 0 && skin_[k] <= max_skin_))
+            throw InputError(r.path() + ": skin of disk " + std::to_string(k + 1) + " out of range");
+        trigger2_[k] = skin_[k] * skin_[k];
+    }
     // Indices out of range would be read out of bounds by the step loop.
     for (std::size_t p = 0; p < first_.size(); ++p)
         if (!(first_[p] < second_[p] && second_[p] < n_))

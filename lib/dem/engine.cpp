@@ -59,8 +59,16 @@ namespace {
 
 // Disks further than this above the bottom (no lid) have left the vessel.
 constexpr double escape_height_diameters = 1000;
-// Verlet skin, in units of the largest diameter.
-constexpr double default_skin_diameters = 0.5;
+// The neighbour list's skins (neighbours.hpp): each disk's is a floor plus
+// the distance it covers in a horizon of steps at its speed at the build,
+// capped; the floor covers disks at rest that are set moving. The cap sets
+// the columns' width and how far the bottom may move between builds
+// (find_near_walls). Measured in the paper's scene (docs/performance.md):
+// a build every ~11 steps instead of ~6 with one skin of 0.25 d for all, the
+// list as long.
+constexpr double default_skin_floor_diameters = 0.05;
+constexpr double default_skin_horizon_steps = 10;
+constexpr double skin_cap_diameters = 0.5;
 
 // The external force of each disk's cell (probe), from `table`: (fx, fy)
 // of 0-based cell c at 2 (c + 1), and a zero force at 0 for a disk outside
@@ -116,7 +124,7 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 VT_CLONES bool kick_drift_predict(
     std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
     double* __restrict vy, const double* __restrict ax, const double* __restrict ay, double* __restrict px,
-    double* __restrict py, const double* __restrict x0, const double* __restrict y0, double limit2) {
+    double* __restrict py, const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
     double moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
         vx[k] += h * ax[k];
@@ -125,7 +133,7 @@ VT_CLONES bool kick_drift_predict(
         vy[k] += h * ay[k];
         y[k] += dt * vy[k];
         py[k] = vy[k] + h * ay[k];
-        moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2);
+        moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
     }
     return moved > 0;
 }
@@ -192,7 +200,10 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
         cell_force_[2 * (grid.index(fc.i, fc.j) + 1)] += f * fc.ex;
         cell_force_[2 * (grid.index(fc.i, fc.j) + 1) + 1] += f * fc.ey;
     }
-    skin_ = default_skin_diameters * 2 * max_radius_;
+    skin_floor_ = default_skin_floor_diameters * 2 * max_radius_;
+    skin_horizon_ = default_skin_horizon_steps * scene_.dt;
+    skin_cap_ = skin_cap_diameters * 2 * max_radius_;
+    skins_.assign(n_, 0);
     initialise(scene_.seed);
 }
 
@@ -263,28 +274,45 @@ void Engine::prepare() {
 }
 
 void Engine::start_lists() {
-    nb_.configure(n_, 2 * max_radius_, skin_, scene_.width, scene_.friction());
+    nb_.configure(n_, 2 * max_radius_, skin_cap_, scene_.width, scene_.friction());
     // The bottom moves at most A omega dt per step: rebuild before it can
-    // have moved skin/2 (find_near_walls).
-    const double steps = skin_ / 2 / (std::fabs(scene_.amplitude * scene_.omega) * scene_.dt);
+    // have moved the largest skin (find_near_walls).
+    const double steps = skin_cap_ / (std::fabs(scene_.amplitude * scene_.omega) * scene_.dt);
     bottom_steps_ = steps < 1e15 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(steps)) : INT64_MAX;
-    const std::size_t bad = nb_.build(s_.x.data(), s_.y.data());
+    const std::size_t bad = build_lists();
     if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
     find_near_walls();
 }
 
-void Engine::set_skin(double diameters) {
-    if (!(diameters > 0 && diameters < 100)) throw InputError("neighbour-list skin must be in (0, 100) diameters");
-    skin_ = diameters * 2 * max_radius_;
+std::size_t Engine::build_lists() {
+    // Each disk's skin from its speed (the half-step velocity, in the step
+    // loop): floor + horizon |v|, which Neighbours caps at skin_cap_ (a NaN
+    // speed gives a NaN skin, which it makes 0).
+    const double* __restrict vx = s_.vx.data();
+    const double* __restrict vy = s_.vy.data();
+    double* __restrict skin = skins_.data();
+    const double floor = skin_floor_, horizon = skin_horizon_;
+    for (std::size_t k = 0; k < n_; ++k) skin[k] = floor + horizon * std::sqrt(vx[k] * vx[k] + vy[k] * vy[k]);
+    return nb_.build(s_.x.data(), s_.y.data(), skin);
+}
+
+void Engine::set_skin(double floor_diameters, double horizon_steps) {
+    if (!(floor_diameters > 0 && floor_diameters < 100)) throw InputError("neighbour-list skin must be in (0, 100) diameters");
+    if (!(horizon_steps >= 0 && horizon_steps < 1e6)) throw InputError("neighbour-list skin horizon must be in [0, 1e6) steps");
+    skin_floor_ = floor_diameters * 2 * max_radius_;
+    skin_horizon_ = horizon_steps * scene_.dt;
+    skin_cap_ = std::max(skin_cap_diameters * 2 * max_radius_, skin_floor_);
     start_lists();
 }
 
 void Engine::find_near_walls() {
-    // A disk's gap to a wall changes by at most skin between builds: the
-    // disk moves at most skin/2 (the list's criterion), the bottom and lid
-    // at most skin/2 (bottom_steps_), the side walls not at all across.
+    // A disk's gap to a wall changes between builds by at most its skin
+    // (the list's criterion) and, for the bottom and lid, the largest skin,
+    // which bounds how far they move (bottom_steps_); the side walls do not
+    // move across.
     steps_since_build_ = 0;
-    const double yb = bottom(), lid = scene_.lid, skin = skin_;
+    const double yb = bottom(), lid = scene_.lid, cap = skin_cap_;
+    const double* skin = nb_.skin();
     // Every disk is written and kept by advancing the count, and the springs
     // of disks far from a wall are released by a select: whether a disk is
     // near a wall is data-dependent, and a branch on it mispredicts.
@@ -300,10 +328,12 @@ void Engine::find_near_walls() {
     auto sweep = [&](auto walls) {
         for (std::size_t k = 0; k < n_; ++k) {
             const double r = radius_[k];
+            const double side = skin[k], moving = skin[k] + cap;
             const double gap[4] = {s_.x[k] - r, scene_.width - s_.x[k] - r, s_.y[k] - r - yb,
-                                   walls == 4 ? yb + lid - s_.y[k] - r : skin};
+                                   walls == 4 ? yb + lid - s_.y[k] - r : moving};
+            const double margin[4] = {side, side, moving, moving};
             for (int w = 0; w < walls; ++w) {
-                const bool is_near = !(gap[w] >= skin);
+                const bool is_near = !(gap[w] >= margin[w]);
                 near[w][count[w]] = static_cast<std::uint32_t>(k);
                 count[w] += is_near;
                 if (friction) xis[w][k] = select(is_near, xis[w][k], 0.0);
@@ -420,10 +450,9 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
         if constexpr (Friction) kick_predict(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
-        const std::int64_t before = nb_.builds();
-        const std::size_t bad = ++steps_since_build_ >= bottom_steps_ ? nb_.build(x, y) : nb_.update(x, y, moved);
-        if (bad != Neighbours::all_finite) fail(bad, "non-finite position (NaN): the integration blew up");
-        if (nb_.builds() != before) {
+        if (++steps_since_build_ >= bottom_steps_ || moved) {
+            const std::size_t bad = build_lists();
+            if (bad != Neighbours::all_finite) fail(bad, "non-finite position (NaN): the integration blew up");
             check_state();
             find_near_walls();
         }

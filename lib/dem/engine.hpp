@@ -58,11 +58,13 @@ public:
     // Computes the forces of the current state (after place()).
     void prepare();
 
-    // The Verlet skin, in diameters of the largest disk (default 0.5). The
-    // trajectory does not depend on it (neighbours.hpp); for tests and
-    // benchmarks. Call before the first run(): it drops the tangential
-    // springs of pairs (not of walls).
-    void set_skin(double diameters);
+    // The neighbour list's skins (neighbours.hpp): each disk's is
+    // floor_diameters (of the largest disk; default 0.05) plus the distance
+    // it covers at its speed in horizon_steps steps (default 10), at most
+    // 0.5 diameters or the floor. The trajectory does not depend on them;
+    // for tests and benchmarks. Call before the first run(): it drops the
+    // tangential springs of pairs (not of walls).
+    void set_skin(double floor_diameters, double horizon_steps);
 
     // Advances `steps` steps. Throws RuntimeFailure naming the step and the
     // particle on NaN, an overlap beyond scene.max_overlap, or a disk
@@ -110,6 +112,9 @@ private:
     // Configures and builds the neighbour list and the wall candidates
     // afresh for the current state and skin.
     void start_lists();
+    // Builds the neighbour list with skins from the disks' speeds; returns
+    // what Neighbours::build does.
+    std::size_t build_lists();
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
     void report_overlap(std::size_t i, std::size_t j, double delta) const;
 
@@ -139,10 +144,13 @@ private:
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
     // Disks near the left, right, bottom and lid walls at the last list
     // build, the steps since, and the most steps before the bottom could
-    // have moved half the skin.
+    // have moved the largest skin.
     std::vector<std::uint32_t> near_wall_[4];
     std::int64_t steps_since_build_ = 0, bottom_steps_ = 0;
-    double skin_ = 0;  // Verlet skin (length)
+    // The skins' floor and cap (lengths) and horizon (time), and scratch
+    // for the skins of a build.
+    double skin_floor_ = 0, skin_cap_ = 0, skin_horizon_ = 0;
+    std::vector<double> skins_;
 };
 
 }  // namespace vt

@@ -5,16 +5,18 @@
 
 namespace vt {
 
-void Neighbours::configure(std::size_t n, double cutoff, double skin, double width, bool history) {
+void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double width, bool history) {
     n_ = n;
-    reach_ = cutoff + skin;
-    half_skin2_ = (skin / 2) * (skin / 2);
+    cutoff_ = cutoff;
+    max_skin_ = max_skin;
     width_ = width;
-    columns_ = std::max(1, static_cast<int>(std::floor(width / reach_)));
+    columns_ = std::max(1, static_cast<int>(std::floor(width / (cutoff + 2 * max_skin))));
     history_ = history;
     builds_ = 0;
     x0_.assign(n, 0);
     y0_.assign(n, 0);
+    skin_.assign(n, 0);
+    trigger2_.assign(n, 0);
     order_.resize(n);
     for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
     column_of_.assign(n, 0);
@@ -26,6 +28,7 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
     // that ends every sweep of it without a bounds check.
     xs_.assign(n + columns_, 0);
     ys_.assign(n + columns_, 0);
+    hs_.assign(n + columns_, 0);
     ids_.assign(n + columns_, 0);
     for (auto* v : {&first_, &second_, &sorted_first_, &sorted_second_}) {
         v->clear();
@@ -44,12 +47,12 @@ void Neighbours::configure(std::size_t n, double cutoff, double skin, double wid
 
 namespace {
 
-// Whether some disk moved more than sqrt(limit2). Restrict parameters so
-// that it needs no alias check.
+// Whether some disk k moved more than sqrt(limit2[k]). Restrict parameters
+// so that it needs no alias check.
 bool some_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
-                const double* __restrict x0, const double* __restrict y0, double limit2) {
+                const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
     double moved = 0;
-    for (std::size_t k = 0; k < n; ++k) moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2);
+    for (std::size_t k = 0; k < n; ++k) moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
     return moved > 0;
 }
 
@@ -68,12 +71,9 @@ std::size_t first_non_finite(std::size_t n, const double* __restrict x, const do
 
 }  // namespace
 
-std::size_t Neighbours::update(const double* x, const double* y) {
-    return update(x, y, some_moved(n_, x, y, x0_.data(), y0_.data(), half_skin2_));
-}
-
-std::size_t Neighbours::update(const double* x, const double* y, bool moved) {
-    return builds_ == 0 || moved ? build(x, y) : all_finite;
+std::size_t Neighbours::update(const double* x, const double* y, const double* skin) {
+    return builds_ == 0 || some_moved(n_, x, y, x0_.data(), y0_.data(), trigger2_.data()) ? build(x, y, skin)
+                                                                                          : all_finite;
 }
 
 void Neighbours::sort_into_columns(const double* x, const double* y) {
@@ -101,19 +101,25 @@ void Neighbours::sort_into_columns(const double* x, const double* y) {
     for (int c = 0; c < columns_; ++c) column_start_[c + 1] += column_start_[c];
 }
 
-void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same) {
-    const double r2 = reach_ * reach_, reach = reach_;
+void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same,
+                           double widest) {
     // Locals, not members: the stores of the pairs might alias the members,
     // and through `this` every candidate reloaded every array's address.
     const double* __restrict xs = xs_.data();
     const double* __restrict ys = ys_.data();
+    const double* __restrict hs = hs_.data();
     const std::uint32_t* __restrict ids = ids_.data();
+    // A pair is listed when closer than the sum of its half reaches; the
+    // window above a disk reaches its own half reach plus the widest. Below
+    // it, in the right column, the start of the window only moves up as the
+    // disks do (lo): it is placed at twice the widest, further than any
+    // pair's reach.
     std::size_t lo = b0, m = swept_;
     for (std::size_t a = a0; a < a1; ++a) {
         const std::uint32_t i = ids[a];
-        const double xi = xs[a], yi = ys[a], yhi = yi + reach;
+        const double xi = xs[a], yi = ys[a], hi = hs[a], yhi = yi + hi + widest;
         if (!same)
-            while (ys[lo] < yi - reach) ++lo;  // the sentinel stops it
+            while (ys[lo] < yi - 2 * widest) ++lo;  // the sentinel stops it
         std::size_t b = same ? a + 1 : lo;
         if (swept_first_.size() < m + (b1 - b)) {  // room for every candidate, so that the loop need not check
             swept_first_.resize(2 * (m + (b1 - b)));
@@ -126,10 +132,10 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
         // The pair goes in as found; sort_pairs orders its two disks, for
         // the candidates kept only.
         for (; ys[b] < yhi; ++b) {
-            const double dx = xs[b] - xi, dy = ys[b] - yi;
+            const double dx = xs[b] - xi, dy = ys[b] - yi, reach = hi + hs[b];
             sf[m] = i;
             ss[m] = ids[b];
-            m += dx * dx + dy * dy < r2;
+            m += dx * dx + dy * dy < reach * reach;
         }
     }
     swept_ = m;
@@ -192,7 +198,7 @@ void Neighbours::carry_history() {
     }
 }
 
-std::size_t Neighbours::build(const double* x, const double* y) {
+std::size_t Neighbours::build(const double* x, const double* y, const double* skin) {
     if (const std::size_t bad = first_non_finite(n_, x, y); bad != all_finite) return bad;
     ++builds_;
     if (history_) {
@@ -201,6 +207,16 @@ std::size_t Neighbours::build(const double* x, const double* y) {
         xi_.swap(old_xi_);
     }
     swept_ = 0;
+    double widest = 0;
+    for (std::size_t k = 0; k < n_; ++k) {
+        // In [0, max_skin], which the columns were made wide enough for (a
+        // NaN becomes 0): a skin out of range would lose pairs.
+        const double s = skin[k] >= 0 ? skin[k] : 0;
+        skin_[k] = s < max_skin_ ? s : max_skin_;
+        trigger2_[k] = skin_[k] * skin_[k];
+        widest = std::max(widest, skin_[k]);
+    }
+    widest += cutoff_ / 2;
     sort_into_columns(x, y);
     // Column c at slots column_start_[c] + c on, its sentinel after it.
     for (int c = 0; c < columns_; ++c) {
@@ -208,6 +224,7 @@ std::size_t Neighbours::build(const double* x, const double* y) {
             const std::uint32_t k = order_[a];
             xs_[a + c] = x[k];
             ys_[a + c] = y[k];
+            hs_[a + c] = cutoff_ / 2 + skin_[k];
             ids_[a + c] = k;
         }
         ys_[column_start_[c + 1] + c] = INFINITY;
@@ -215,8 +232,8 @@ std::size_t Neighbours::build(const double* x, const double* y) {
     auto slot = [&](int c) { return column_start_[c] + c; };
     for (int c = 0; c < columns_; ++c) {
         const std::size_t end = column_start_[c + 1] + c;
-        add_pairs(slot(c), end, slot(c), end, true);
-        if (c + 1 < columns_) add_pairs(slot(c), end, slot(c + 1), column_start_[c + 2] + c + 1, false);
+        add_pairs(slot(c), end, slot(c), end, true, widest);
+        if (c + 1 < columns_) add_pairs(slot(c), end, slot(c + 1), column_start_[c + 2] + c + 1, false, widest);
     }
     sort_pairs();
     if (history_) carry_history();

@@ -1,21 +1,28 @@
 #pragma once
-// Verlet neighbour list for disks in a vessel of fixed width: every pair
-// closer than cutoff + skin at the last build. The build sorts disks into
-// columns of width >= cutoff + skin and by height within a column (an
-// insertion sort on the previous order, nearly sorted, so O(N)), sweeps each
-// column against itself and its right neighbour, then orders the pairs by
-// (first, second) with a counting sort: O(N) per build, no allocation once
-// the buffers have grown to the bed's size.
+// Verlet neighbour list for disks in a vessel of fixed width, with a skin of
+// its own for each disk: every pair (i, j) closer than cutoff + s_i + s_j at
+// the last build. The build sorts disks into columns of width >= cutoff +
+// 2 max_skin and by height within a column (an insertion sort on the
+// previous order, nearly sorted, so O(N)), sweeps each column against itself
+// and its right neighbour, then orders the pairs by (first, second) with a
+// counting sort: O(N) per build, no allocation once the buffers have grown
+// to the bed's size.
+//
+// The list is rebuilt when some disk k has moved more than its skin s_k
+// since the last build. A pair left out was at least cutoff + s_i + s_j
+// apart and each has moved at most its skin, so it is still beyond the
+// cutoff. The skins are the caller's (Engine: a floor plus how far each disk
+// goes in a few steps at its speed): a fast disk gets a wide one and a disk
+// at rest a narrow one, so the list is rebuilt when the fast disks have
+// travelled their skins, not when the fastest has travelled everyone's,
+// and it holds few pairs beyond the contacts. (With one skin for all, the
+// fastest disk set the rate, every ~6 steps in the paper's scene; measuring
+// displacements from the bed's mean motion saved under 5 % of the builds.)
 //
 // The list is in canonical order: which pairs it holds beyond those in
-// contact depends on when it was built, but pairs out of contact add no
-// force, so the force sums, and the trajectory, do not depend on the skin or
-// on when the list was rebuilt.
-//
-// The list is rebuilt when some disk has moved more than skin/2 since the
-// last build. (Measuring displacements from the bed's mean motion, or
-// rebuilding on the sum of the two largest, saved under 5 % of the builds in
-// the paper's scene: the relative motion is violent throughout the bed.)
+// contact depends on when it was built and on the skins, but pairs out of
+// contact add no force, so the force sums, and the trajectory, do not
+// depend on the skins or on when the list was rebuilt.
 //
 // With friction each pair carries its tangential displacement xi, handed
 // over to the same pair in the rebuilt list.
@@ -29,28 +36,30 @@ class CheckpointReader;
 
 class Neighbours {
 public:
-    // n disks; cutoff = the largest contact distance (2 r_max); width of the
-    // vessel; history: keep xi across rebuilds.
-    void configure(std::size_t n, double cutoff, double skin, double width, bool history);
+    // n disks; cutoff = the largest contact distance (2 r_max); max_skin: the
+    // largest skin a build will be given (it sets the columns' width);
+    // width of the vessel; history: keep xi across rebuilds.
+    void configure(std::size_t n, double cutoff, double max_skin, double width, bool history);
 
     static constexpr std::size_t all_finite = static_cast<std::size_t>(-1);
-    // Rebuilds when needed (a non-finite position always asks for one).
-    // Returns the index of a disk with a non-finite position, or all_finite.
-    std::size_t update(const double* x, const double* y);
-    // The same, for a caller that measured the displacements itself, as the
-    // integrator does in its drift (Engine::run): `moved` is whether some
-    // disk's displaced(x - x0, y - y0, trigger2()) is 1.
-    std::size_t update(const double* x, const double* y, bool moved);
+    // Rebuilds, with the skins `skin` (one per disk, clamped to [0, max_skin]), when
+    // some disk has moved beyond its skin (a non-finite position always asks
+    // for a build). Returns the index of a disk with a non-finite position,
+    // or all_finite. The integrator measures the displacements itself, in
+    // its drift (Engine::run), and calls build().
+    std::size_t update(const double* x, const double* y, const double* skin);
     // 1 if a disk displaced by (dx, dy) since the last build asks for a
-    // rebuild, else 0, as a double so that a sum of them vectorises (exact
-    // below 2^53). `!(d2 <= limit2)`: a NaN position counts too and forces
-    // the build that reports it (a running max would drop the NaN).
+    // rebuild, its trigger2() being limit2, else 0, as a double so that a
+    // sum of them vectorises (exact below 2^53). `!(d2 <= limit2)`: a NaN
+    // position counts too and forces the build that reports it (a running
+    // max would drop the NaN).
     static double displaced(double dx, double dy, double limit2) { return dx * dx + dy * dy <= limit2 ? 0.0 : 1.0; }
     const double* x0() const { return x0_.data(); }  // positions at the last build
     const double* y0() const { return y0_.data(); }
-    double trigger2() const { return half_skin2_; }   // (skin/2)^2
+    const double* skin() const { return skin_.data(); }          // each disk's skin at the last build
+    const double* trigger2() const { return trigger2_.data(); }  // and its square
     // Builds the list; same return value as update().
-    std::size_t build(const double* x, const double* y);
+    std::size_t build(const double* x, const double* y, const double* skin);
     std::int64_t builds() const { return builds_; }
 
     std::size_t pairs() const { return first_.size(); }
@@ -67,21 +76,22 @@ public:
 
 private:
     void sort_into_columns(const double* x, const double* y);
-    void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same);
+    void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same, double widest);
     void sort_pairs();
     void carry_history();
 
     std::size_t n_ = 0;
-    double reach_ = 0, half_skin2_ = 0, width_ = 0;
+    double cutoff_ = 0, max_skin_ = 0, width_ = 0;
     int columns_ = 1;
     bool history_ = false;
     std::int64_t builds_ = 0;
     std::vector<std::uint32_t> first_, second_;
     std::vector<double> xi_;
     std::vector<double> x0_, y0_;                // positions at the last build
+    std::vector<double> skin_, trigger2_;        // each disk's skin at the last build, and its square
     std::vector<std::uint32_t> order_;           // disks sorted by (column, y)
-    std::vector<double> xs_, ys_;                // their positions in that order, and their
-    std::vector<std::uint32_t> ids_;             // indices, each column ended by a sentinel
+    std::vector<double> xs_, ys_, hs_;           // their positions and half reaches (cutoff/2 + skin) in
+    std::vector<std::uint32_t> ids_;             // that order, and their indices, each column ended by a sentinel
     std::vector<int> column_of_;                 // column of each disk at this build
     std::vector<std::size_t> column_start_;      // ranges of order_ per column
     // Scratch of a build: the sweep's pairs (swept_ of them) before sorting,

@@ -120,21 +120,27 @@ TEST_CASE("neighbours: the engine's forces match brute force at every step of vi
 
 TEST_CASE("neighbours: every pair within the cutoff is listed after every update", "[dem][neighbours]") {
     // Disks in a vessel of width W moving at random, some beyond the walls
-    // (a deep wall overlap) and some in jumps larger than the skin; the list
-    // must hold every pair closer than the cutoff (2 r_max) at all times.
+    // (a deep wall overlap) and some in jumps larger than their skins, each
+    // disk with a skin of its own, drawn anew for every build, and some
+    // skins beyond the largest (clamped); the list must hold every pair
+    // closer than the cutoff (2 r_max) at all times.
     for (const double width : {1.2, 11.0, 40.0}) {
         const std::size_t n = 120;
-        const double cutoff = 1.0, skin = 0.3;
+        const double cutoff = 1.0, max_skin = 0.3;
         vt::Rng rng(static_cast<std::uint64_t>(width * 10));
-        std::vector<double> x(n), y(n);
+        std::vector<double> x(n), y(n), skin(n);
+        auto draw_skins = [&] {
+            for (double& s : skin) s = rng.uniform() < 0.05 ? 1.0 : 0.02 + 0.3 * rng.uniform();
+        };
         const double height = static_cast<double>(n) * 0.8 / width;  // dense: ~1 disk per 0.8 area
         for (std::size_t k = 0; k < n; ++k) {
             x[k] = -0.4 + (width + 0.8) * rng.uniform();
             y[k] = height * rng.uniform();
         }
         vt::Neighbours nb;
-        nb.configure(n, cutoff, skin, width, false);
-        REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+        nb.configure(n, cutoff, max_skin, width, false);
+        draw_skins();
+        REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
         std::int64_t missing = 0, malformed = 0, checks = 0;
         std::vector<int> listed;  // listed[i n + j]: times the pair (i, j) is in the list
         for (int step = 0; step < 2000; ++step) {
@@ -143,7 +149,12 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
                 x[k] += jump * (rng.uniform() - 0.5);
                 y[k] += jump * (rng.uniform() - 0.5);
             }
-            REQUIRE(nb.update(x.data(), y.data()) == vt::Neighbours::all_finite);
+            draw_skins();
+            REQUIRE(nb.update(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+            for (std::size_t k = 0; k < n; ++k) {
+                malformed += !(nb.skin()[k] >= 0 && nb.skin()[k] <= max_skin);
+                malformed += nb.trigger2()[k] != nb.skin()[k] * nb.skin()[k];
+            }
             listed.assign(n * n, 0);
             for (std::size_t p = 0; p < nb.pairs(); ++p) {
                 const std::uint32_t i = nb.first()[p], j = nb.second()[p];
@@ -171,33 +182,53 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
 }
 
 TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") {
-    std::vector<double> x = {1, 2, 3}, y = {1, 1, 1};
+    std::vector<double> x = {1, 2, 3}, y = {1, 1, 1}, skin = {0.15, 0.15, 0.15};
     vt::Neighbours nb;
-    nb.configure(3, 1, 0.3, 10, false);
-    REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+    nb.configure(3, 1, 0.15, 10, false);
+    REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
     y[1] = std::nan("");
-    CHECK(nb.update(x.data(), y.data()) == 1);
+    CHECK(nb.update(x.data(), y.data(), skin.data()) == 1);
     // An infinity counts too, and the first bad disk is the one named.
     y[1] = 1;
     x[2] = -INFINITY;
-    CHECK(nb.build(x.data(), y.data()) == 2);
+    CHECK(nb.build(x.data(), y.data(), skin.data()) == 2);
     x[0] = INFINITY;
-    CHECK(nb.build(x.data(), y.data()) == 0);
-    // The update that measured the displacements itself (Engine::run) must
-    // be told a disk moved: a NaN counts as moved (Neighbours::displaced).
+    CHECK(nb.build(x.data(), y.data(), skin.data()) == 0);
+    // The integrator measures the displacements itself (Engine::run): a NaN
+    // counts as moved (Neighbours::displaced), and so asks for the build
+    // that reports it.
     CHECK(vt::Neighbours::displaced(std::nan(""), 0, 1) == 1);
     CHECK(vt::Neighbours::displaced(0.1, 0.1, 1) == 0);
-    CHECK(nb.update(x.data(), y.data(), true) == 0);
+}
+
+TEST_CASE("neighbours: skins are clamped to [0, max_skin]", "[dem][neighbours]") {
+    // A skin wider than the columns were made for would lose pairs; a NaN
+    // or negative one would never ask for a rebuild.
+    std::vector<double> x = {1, 2, 3, 4}, y = {1, 1, 1, 1}, skin = {0.1, 7, -1, std::nan("")};
+    vt::Neighbours nb;
+    nb.configure(4, 1, 0.25, 10, false);
+    REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+    CHECK(nb.skin()[0] == 0.1);
+    CHECK(nb.skin()[1] == 0.25);
+    CHECK(nb.skin()[2] == 0);
+    CHECK(nb.skin()[3] == 0);
+    // Pairs within cutoff + s_i + s_j: (0, 1) at 1 < 1 + 0.1 + 0.25, (1, 2)
+    // at 1 < 1.25; (2, 3) at 1, not below 1 + 0 + 0.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::size_t p = 0; p < nb.pairs(); ++p) pairs.emplace_back(nb.first()[p], nb.second()[p]);
+    using P = std::pair<std::uint32_t, std::uint32_t>;
+    CHECK(pairs == std::vector<P>{{0, 1}, {1, 2}});
 }
 
 TEST_CASE("neighbours: disks pushed past a side wall are in the edge column", "[dem][neighbours]") {
     // A deep impact takes a centre past the wall (x < 0 or x > width): such
     // a disk belongs to the edge column, and its pairs with disks inside are
-    // listed. Cutoff 1 and skin 0.5 in a vessel 6 wide: four columns of 1.5.
-    std::vector<double> x = {-0.4, 0.5, 6.3, 5.2, 3}, y = {1, 1.2, 1, 1.3, 1};
+    // listed. Cutoff 1 and skins of 0.25 in a vessel 6 wide: four columns
+    // of 1.5.
+    std::vector<double> x = {-0.4, 0.5, 6.3, 5.2, 3}, y = {1, 1.2, 1, 1.3, 1}, skin(x.size(), 0.25);
     vt::Neighbours nb;
-    nb.configure(x.size(), 1, 0.5, 6, false);
-    REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+    nb.configure(x.size(), 1, 0.25, 6, false);
+    REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     for (std::size_t p = 0; p < nb.pairs(); ++p) pairs.emplace_back(nb.first()[p], nb.second()[p]);
     using P = std::pair<std::uint32_t, std::uint32_t>;
@@ -206,14 +237,14 @@ TEST_CASE("neighbours: disks pushed past a side wall are in the edge column", "[
 
 TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[dem][neighbours]") {
     // A row of disks in contact; give each pair a history, move every disk
-    // by more than half the skin so that the list is rebuilt (in another
-    // order, with pairs added and lost), and find each surviving pair's xi.
+    // by more than its skin so that the list is rebuilt (in another order,
+    // with pairs added and lost), and find each surviving pair's xi.
     const std::size_t n = 8;
-    std::vector<double> x(n), y(n, 2);
+    std::vector<double> x(n), y(n, 2), skin(n, 0.15);
     for (std::size_t k = 0; k < n; ++k) x[k] = 0.5 + 0.95 * static_cast<double>(k);
     vt::Neighbours nb;
-    nb.configure(n, 1, 0.3, 10, true);
-    REQUIRE(nb.build(x.data(), y.data()) == vt::Neighbours::all_finite);
+    nb.configure(n, 1, 0.15, 10, true);
+    REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
     // Only touching pairs (neighbours in the row) carry a history.
     for (std::size_t p = 0; p < nb.pairs(); ++p)
         nb.xi()[p] = nb.second()[p] == nb.first()[p] + 1 ? 0.001 * (nb.first()[p] + 1) : 0;
@@ -221,7 +252,7 @@ TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[d
     for (std::size_t k = 0; k < n; ++k) y[k] += 0.2;
     x[n - 1] += 2;
     const std::int64_t before = nb.builds();
-    REQUIRE(nb.update(x.data(), y.data()) == vt::Neighbours::all_finite);
+    REQUIRE(nb.update(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
     REQUIRE(nb.builds() == before + 1);
     std::size_t found = 0;
     for (std::size_t p = 0; p < nb.pairs(); ++p) {
@@ -238,19 +269,21 @@ TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[d
     CHECK(found == n - 2);
 }
 
-TEST_CASE("neighbours: the trajectory does not depend on the skin", "[dem][neighbours]") {
+TEST_CASE("neighbours: the trajectory does not depend on the skins", "[dem][neighbours]") {
     // The list is in canonical (first, second) order and pairs out of
     // contact add nothing, so the force sums, and every bit of the state,
-    // are the same whenever the list was rebuilt: a skin of 0.2, 0.5 or 1.5
-    // diameters gives the same run (thousands of rebuilds at different
-    // steps). A contact the list missed would break the identity.
+    // are the same whenever the list was rebuilt: the default skins (0.05
+    // diameters plus 10 steps at each disk's speed), one skin of 0.1
+    // diameters for all, and one of 0.7, give the same run (thousands of
+    // rebuilds at different steps). A contact the list missed would break
+    // the identity.
     for (const char* scene : {"uniform", "segregated"})
         for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
             std::vector<vt::State> runs;
             std::vector<std::int64_t> builds;
-            for (const double skin : {0.5, 0.2, 1.5}) {
+            for (const auto& [floor, horizon] : {std::pair{0.05, 10.0}, std::pair{0.1, 0.0}, std::pair{0.7, 0.0}}) {
                 vt::Engine e(vt_test::paper_scene(scene, {mu}));
-                e.set_skin(skin);
+                e.set_skin(floor, horizon);
                 e.run(20000);
                 runs.push_back(e.state());
                 builds.push_back(e.stats().rebuilds);
