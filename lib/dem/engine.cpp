@@ -121,15 +121,21 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 // for the dashpots (second order, where the half-step velocity is first),
 // and, in the same sweep, whether some disk moved far enough from (x0, y0)
 // to ask for a rebuild of the neighbour list (Neighbours::displaced).
+// Kicks = 2 gives first the last step's closing half kick, which uses the
+// same accelerations: one sweep where there were two, the same operations
+// in the same order (Engine::run_impl).
+template <int Kicks>
 VT_CLONES bool kick_drift_predict(
     std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
     double* __restrict vy, const double* __restrict ax, const double* __restrict ay, double* __restrict px,
     double* __restrict py, const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
     double moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
+        if constexpr (Kicks == 2) vx[k] += h * ax[k];
         vx[k] += h * ax[k];
         x[k] += dt * vx[k];
         px[k] = vx[k] + h * ax[k];
+        if constexpr (Kicks == 2) vy[k] += h * ay[k];
         vy[k] += h * ay[k];
         y[k] += dt * vy[k];
         py[k] = vy[k] + h * ay[k];
@@ -137,9 +143,11 @@ VT_CLONES bool kick_drift_predict(
     }
     return moved > 0;
 }
+template <int Kicks>
 VT_CLONES void kick_predict(std::size_t n, double h, double* __restrict v, const double* __restrict a,
                             double* __restrict predicted) {
     for (std::size_t k = 0; k < n; ++k) {
+        if constexpr (Kicks == 2) v[k] += h * a[k];
         v[k] += h * a[k];
         predicted[k] = v[k] + h * a[k];
     }
@@ -254,8 +262,24 @@ void Engine::place(std::size_t k, double x, double y, double vx, double vy, doub
     if (scene_.friction()) s_.w[k] = w;
 }
 
-double Engine::bottom() const { return scene_.amplitude * std::sin(scene_.omega * s_.t); }
-double Engine::bottom_velocity() const { return scene_.amplitude * scene_.omega * std::cos(scene_.omega * s_.t); }
+// The bottom's position and velocity at the current time, computed once per
+// time: the step's forces, the frame written after it and the checks of a
+// build all ask (one sincos per step instead of two or three calls).
+void Engine::move_bottom() const {
+    if (bottom_t_ == s_.t) return;
+    const double phase = scene_.omega * s_.t;
+    bottom_y_ = scene_.amplitude * std::sin(phase);
+    bottom_v_ = scene_.amplitude * scene_.omega * std::cos(phase);
+    bottom_t_ = s_.t;
+}
+double Engine::bottom() const {
+    move_bottom();
+    return bottom_y_;
+}
+double Engine::bottom_velocity() const {
+    move_bottom();
+    return bottom_v_;
+}
 
 void Engine::prepare() {
     if (scene_.friction()) {
@@ -444,10 +468,19 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     double *x = s_.x.data(), *y = s_.y.data(), *vx = s_.vx.data(), *vy = s_.vy.data();
     double *ax = s_.ax.data(), *ay = s_.ay.data(), *px = vpx_.data(), *py = vpy_.data();
     xi_dt_ = dt;
+    // Each step closes with a half kick by the new accelerations; it is
+    // merged into the next step's opening kick (kick_drift_predict<2>), and
+    // only the last step's is a sweep of its own, so that between run()
+    // calls the velocities are those at whole steps.
     for (std::int64_t step = 0; step < steps; ++step) {
+        const bool first = step == 0;
         const bool moved =
-            kick_drift_predict(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2());
-        if constexpr (Friction) kick_predict(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
+            first ? kick_drift_predict<1>(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2())
+                  : kick_drift_predict<2>(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2());
+        if constexpr (Friction) {
+            if (first) kick_predict<1>(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
+            else kick_predict<2>(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
+        }
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
         if (++steps_since_build_ >= bottom_steps_ || moved) {
@@ -457,6 +490,8 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
             find_near_walls();
         }
         compute_forces<S, Friction, Forcing>(sp);
+    }
+    if (steps > 0) {
         kick(n, h, vx, ax);
         kick(n, h, vy, ay);
         if constexpr (Friction) kick(n, h, s_.w.data(), s_.alpha.data());
@@ -484,20 +519,29 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     const std::uint32_t* __restrict second = nb_.second();
     double* __restrict xi = Friction ? nb_.xi() : nullptr;
     const std::size_t pairs = nb_.pairs();
-    if (touching_.size() < pairs) touching_.resize(pairs);
+    if (touching_.size() < pairs) {
+        touching_.resize(pairs);
+        if constexpr (!batched) {
+            contact_d2_.resize(pairs);
+            contact_dist_.resize(pairs);
+            contact_inv_.resize(pairs);
+        }
+    }
     std::uint32_t* __restrict touching = touching_.data();
     const double* __restrict x = s_.x.data();
     const double* __restrict y = s_.y.data();
 
     // `!(d2 >= reach^2)` so that a NaN distance counts as touching and
     // reaches the checks, as a NaN position must.
+    double* __restrict d2s = batched ? nullptr : contact_d2_.data();
     std::size_t m = 0;
     for (std::size_t p = 0; p < pairs; ++p) {
         const std::uint32_t i = first[p], j = second[p];
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
         const double reach = sp.reach(i, j);
-        const bool touches = !(dx * dx + dy * dy >= reach * reach);
+        const bool touches = !(d2 >= reach * reach);
         touching[m] = static_cast<std::uint32_t>(p);
+        if constexpr (!batched) d2s[m] = d2;
         m += touches;
         if constexpr (Friction) xi[p] = select(touches, xi[p], 0.0);  // a contact that ended releases its spring
     }
@@ -559,7 +603,15 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
             for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
         }
     } else {
-        for (std::size_t q = 0; q < m; ++q) add(q, pair_contact<Friction>(gather(q), ratios, xi_dt));
+        // The square roots and divisions of all contacts first, 4 per
+        // instruction with AVX2, from the squared separations the touch
+        // test computed: 3 % more instructions, 1.6 % less time
+        // (docs/performance.md, session 5).
+        separations(m, d2s, contact_dist_.data(), contact_inv_.data());
+        const double* __restrict dist = contact_dist_.data();
+        const double* __restrict inv = contact_inv_.data();
+        for (std::size_t q = 0; q < m; ++q)
+            add(q, pair_contact<Friction>(gather(q), Separation{dist[q], inv[q]}, ratios, xi_dt));
     }
     worst = largest;
 }

@@ -4,6 +4,7 @@
 // several, external forcing or not) are template parameters of the one step
 // loop, chosen once per run() call, so the inner loop carries no branch or
 // look-up for physics the scene does not have.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -115,6 +116,7 @@ private:
     // Builds the neighbour list with skins from the disks' speeds; returns
     // what Neighbours::build does.
     std::size_t build_lists();
+    void move_bottom() const;
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
     void report_overlap(std::size_t i, std::size_t j, double delta) const;
 
@@ -140,8 +142,13 @@ private:
     // Scratch of pair_forces: the listed pairs that touch, and (friction)
     // the batch their law runs over.
     std::vector<std::uint32_t> touching_;
+    // Frictionless: the touching pairs' squared separations, their lengths
+    // and inverses (pair_law.hpp, separations()).
+    std::vector<double> contact_d2_, contact_dist_, contact_inv_;
     std::unique_ptr<PairBatch> batch_;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
+    // The bottom's position and velocity at time bottom_t_ (move_bottom()).
+    mutable double bottom_t_ = NAN, bottom_y_ = 0, bottom_v_ = 0;
     // Disks near the left, right, bottom and lid walls at the last list
     // build, the steps since, and the most steps before the bottom could
     // have moved the largest skin.

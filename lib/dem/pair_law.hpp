@@ -46,9 +46,32 @@ struct PairOut {
     double delta, fx, fy, ft, xi;
 };
 
+// The length of a contact's separation and its inverse: the law's one
+// square root and one division, which a caller may compute for many
+// contacts at once (separations()), in vector registers, from the squared
+// length dx dx + dy dy: the same bits as one at a time.
+struct Separation {
+    double dist, inv;
+};
+inline Separation separation(double d2) {
+    const double dist = std::sqrt(d2);
+    return {dist, 1 / dist};
+}
+// separation() of the first m squared lengths d2, into dist and inv. Compiled
+// for AVX2 too (clones.hpp); square root and division are correctly rounded
+// in both.
+VT_CLONES inline void separations(std::size_t m, const double* __restrict d2, double* __restrict dist,
+                                  double* __restrict inv) {
+    for (std::size_t q = 0; q < m; ++q) {
+        const Separation s = separation(d2[q]);
+        dist[q] = s.dist;
+        inv[q] = s.inv;
+    }
+}
+
 template <bool Friction>
-inline PairOut pair_contact(const PairIn& c, const CoulombLaw& ratios, double xi_dt) {
-    const double dist = std::sqrt(c.dx * c.dx + c.dy * c.dy), inv = 1 / dist;
+inline PairOut pair_contact(const PairIn& c, Separation s, const CoulombLaw& ratios, double xi_dt) {
+    const double dist = s.dist, inv = s.inv;
     const double nx = c.dx * inv, ny = c.dy * inv;
     PairOut o;
     o.delta = c.reach - dist;
@@ -62,6 +85,10 @@ inline PairOut pair_contact(const PairIn& c, const CoulombLaw& ratios, double xi
         contact<false>(o.delta, nx, ny, c.dvxp, c.dvyp, 0, 0, 0, 0, c.law, ratios, 0, nullptr, o.fx, o.fy, o.ft);
     }
     return o;
+}
+template <bool Friction>
+inline PairOut pair_contact(const PairIn& c, const CoulombLaw& ratios, double xi_dt) {
+    return pair_contact<Friction>(c, separation(c.dx * c.dx + c.dy * c.dy), ratios, xi_dt);
 }
 
 // Up to `capacity` contacts, one array per quantity, so that the law runs
