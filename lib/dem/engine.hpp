@@ -93,6 +93,7 @@ public:
     const State& state() const { return s_; }
     const Scene& scene() const { return scene_; }
     const RunStats& stats() const { return stats_; }
+    std::size_t listed_pairs() const { return nb_.pairs(); }  // the neighbour list's length (bench-skins)
     std::size_t size() const { return n_; }
     const std::vector<double>& radius() const { return radius_; }
     std::size_t species_of(std::size_t k) const { return species_[k]; }
