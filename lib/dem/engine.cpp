@@ -321,8 +321,10 @@ std::size_t Engine::build_lists() {
 }
 
 void Engine::set_skin(double floor_diameters, double horizon_steps) {
-    if (!(floor_diameters > 0 && floor_diameters < 100)) throw InputError("neighbour-list skin must be in (0, 100) diameters");
-    if (!(horizon_steps >= 0 && horizon_steps < 1e6)) throw InputError("neighbour-list skin horizon must be in [0, 1e6) steps");
+    if (!(floor_diameters > 0 && floor_diameters < 100))
+        throw InputError("neighbour-list skin floor must be in (0, 100) diameters");
+    if (!(horizon_steps >= 0 && horizon_steps < 1e6))
+        throw InputError("neighbour-list skin horizon must be in [0, 1e6) steps");
     skin_floor_ = floor_diameters * 2 * max_radius_;
     skin_horizon_ = horizon_steps * scene_.dt;
     skin_cap_ = std::max(skin_cap_diameters * 2 * max_radius_, skin_floor_);
