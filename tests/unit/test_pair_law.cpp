@@ -107,3 +107,30 @@ TEST_CASE("pair law: the batch gives the bits of one contact at a time", "[dem][
         check_batch<true, true>(m, m + 3);
     }
 }
+
+TEST_CASE("pair law: separations in one pass give the bits of one contact at a time", "[dem][pair_law]") {
+    // The frictionless engine takes every contact's square root and
+    // division in one vector pass (separations()) and hands them to the law:
+    // the forces must be those of pair_contact() computing its own, for
+    // every remainder of a 2- and a 4-wide loop.
+    const vt::CoulombLaw ratios{0.5, 0.25, 0.5};
+    for (std::size_t m : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{5}, std::size_t{61}}) {
+        vt::Rng rng(100 + m);
+        std::vector<vt::PairIn> in(m);
+        std::vector<double> d2(m), dist(m), inv(m);
+        for (std::size_t q = 0; q < m; ++q) {
+            in[q] = random_contact(rng);
+            d2[q] = in[q].dx * in[q].dx + in[q].dy * in[q].dy;
+        }
+        vt::separations(m, d2.data(), dist.data(), inv.data());
+        std::size_t differ = 0;
+        for (std::size_t q = 0; q < m; ++q) {
+            const vt::PairOut want = vt::pair_contact<false>(in[q], ratios, 0);
+            const vt::PairOut got = vt::pair_contact<false>(in[q], vt::Separation{dist[q], inv[q]}, ratios, 0);
+            differ += !same_bits(want.delta, got.delta) || !same_bits(want.fx, got.fx) || !same_bits(want.fy, got.fy);
+            differ += !same_bits(dist[q], std::sqrt(d2[q])) || !same_bits(inv[q], 1 / std::sqrt(d2[q]));
+        }
+        INFO(m << " contacts");
+        CHECK(differ == 0);
+    }
+}
