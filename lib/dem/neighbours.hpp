@@ -15,7 +15,7 @@
 // goes in a few steps at its speed): a fast disk gets a wide one and a disk
 // at rest a narrow one, so the list is rebuilt when the fast disks have
 // travelled their skins, not when the fastest has travelled everyone's,
-// and it holds few pairs beyond the contacts. (With one skin for all, the
+// with about as many pairs listed as one skin for all. (With one skin, the
 // fastest disk set the rate, every ~6 steps in the paper's scene; measuring
 // displacements from the bed's mean motion saved under 5 % of the builds.)
 //
@@ -68,7 +68,7 @@ public:
     double* xi() { return xi_.data(); }
     const double* xi() const { return xi_.data(); }
 
-    // The list, its springs, the reference positions and the sort order, to
+    // The list, its springs, the reference positions, the skins and the sort order, to
     // a checkpoint and back (lib/dem/checkpoint.cpp); restore() after the
     // same configure().
     void save(CheckpointWriter& w) const;
