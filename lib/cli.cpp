@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "errors.hpp"
+#include "options.hpp"
 
 namespace vt {
 
@@ -33,8 +34,8 @@ int run_tool(const char* tool, const std::function<int()>& body) {
         return status;
     } catch (const InputError& e) {
         return fail(e.what(), 2);
-    } catch (const boost::program_options::error& e) {
-        return fail(std::string(e.what()) + " (see --help)", 2);
+    } catch (boost::program_options::error& e) {
+        return fail(option_error_text(e) + " (see --help)", 2);
     } catch (const RuntimeFailure& e) {
         return fail(e.what(), 1);
     } catch (const std::bad_alloc&) {

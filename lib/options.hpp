@@ -22,4 +22,10 @@ bool parse_options(int argc, char** argv, const boost::program_options::options_
                    const boost::program_options::options_description& hidden, Positional positional,
                    boost::program_options::variables_map& vm, const char* help_note = "");
 
+// Boost's message for `e`, the text its what() would give, but safe from a
+// value that holds one of its placeholders (an argument '--x%option%', a
+// scene line 'n%invalid_line%'), on which what() never returns. Alters the
+// values `e` keeps for its message: call it on an error about to be dropped.
+std::string option_error_text(boost::program_options::error& e);
+
 }  // namespace vt

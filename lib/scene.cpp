@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "errors.hpp"
+#include "options.hpp"
 #include "trajectory.hpp"
 
 namespace po = boost::program_options;
@@ -128,6 +129,19 @@ std::map<std::string, int> key_lines(const std::string& path) {
     return lines;
 }
 
+// The first line Boost reads as `text` (what it keeps of a line: up to a '#',
+// without the white space around), or 0.
+int line_of(const std::string& path, const std::string& text) {
+    std::ifstream in(path);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+        line.erase(std::min(line.find('#'), line.size()));
+        const std::size_t a = line.find_first_not_of(" \t\r\n"), b = line.find_last_not_of(" \t\r\n");
+        if (a != std::string::npos && line.compare(a, b + 1 - a, text) == 0) return n;
+    }
+    return 0;
+}
+
 RawScene read_raw(const std::string& path, const std::vector<std::string>& overrides) {
     RawScene raw;
     raw.source = path;
@@ -137,8 +151,13 @@ RawScene read_raw(const std::string& path, const std::vector<std::string>& overr
     po::parsed_options parsed(&none);
     try {
         parsed = po::parse_config_file(in, none, true);
-    } catch (const po::error& e) {
-        throw InputError(path + ": " + e.what());
+    } catch (const po::invalid_config_file_syntax& e) {
+        const std::string found = e.tokens();  // not what(): see option_error_text
+        const int n = line_of(path, found);
+        throw InputError(path + (n > 0 ? ":" + std::to_string(n) : "") +
+                         ": expected '[section]' or 'key = value', found '" + found + "'");
+    } catch (po::error& e) {
+        throw InputError(path + ": " + option_error_text(e));
     }
     auto lines = key_lines(path);
     for (const auto& opt : parsed.options) {

@@ -173,6 +173,15 @@ TEST_CASE("scene: an unknown key is refused, naming the key and its line", "[dem
     CHECK_THAT(input_error(minimal + "[species.a]\ncolour = red\n"), Contains("species.a.colour"));
 }
 
+TEST_CASE("scene: a line that is neither a section nor a key is refused, naming it and its line", "[dem][scene]") {
+    CHECK_THAT(input_error(minimal + "[friction\nmu = 0.5\n"),
+               Contains(":11: expected '[section]' or 'key = value', found '[friction'"));
+    CHECK_THAT(input_error(minimal + "  mu 0.5   # no '='\n"), Contains(":11:") && Contains("found 'mu 0.5'"));
+    // Boost's own message would never be finished: it replaces its
+    // placeholder %invalid_line% by a line that holds it (a fuzzer's find).
+    CHECK_THAT(input_error(minimal + "count%invalid_line%]\n"), Contains(":11:") && Contains("found 'count%invalid_line%]'"));
+}
+
 TEST_CASE("scene: a missing required key is refused, naming the key", "[dem][scene]") {
     CHECK_THAT(input_error("[drive]\namplitude = 1\nomega = 5\n[particles]\ncount = 10\n[contact]\nk = 3000\neta = 6\n"),
                Contains("vessel.width"));
