@@ -7,12 +7,16 @@
 # Benchmarks, not tests: a missed target is reported, the exit status is 0.
 #
 # Usage: pipelines/bench.sh BIN OUT [FIGURE ...]   (from the source tree)
-#   FIGURE: dem cellify pipe scaling memory campaign lammps-check
+#   FIGURE: dem cellify pipe scaling memory cores campaign lammps-check
 #   default: all but lammps-check (the LAMMPS equivalence check, ~3 min);
 #   campaign (make -j2 against -j1 of the quick uniform campaign, ~12 min idle)
 #   is left out when BENCH_CAMPAIGN=0.
 # Environment (defaults in brackets):
 #   LMP [lmp if on PATH]        the LAMMPS binary; none: no LAMMPS runs
+#   BENCH_CPU [0]               the CPU the one-core figures run on (dem and its
+#                               LAMMPS peer, cellify, the dem of pipe, scaling),
+#                               so that what they compare ran on the same core;
+#                               none: wherever the kernel puts them
 #   BENCH_REPEAT [3]            passes of the short figures; the best counts
 #   DEM_STEPS [2000000]         steps of bench-dem per pass
 #   LAMMPS_STEPS [500000]       steps of the LAMMPS peer per pass
@@ -34,13 +38,13 @@ scene=pipelines/scenes/uniform.ini
 for t in dem cellify bedstats bench-dem bench-cellify; do
     [[ -x $bin/$t ]] || die "$bin/$t: missing (build first)"
 done
-all=(dem cellify pipe scaling memory campaign)
-[[ ${BENCH_CAMPAIGN:-1} == 0 ]] && all=(dem cellify pipe scaling memory)
+all=(dem cellify pipe scaling memory cores campaign)
+[[ ${BENCH_CAMPAIGN:-1} == 0 ]] && all=(dem cellify pipe scaling memory cores)
 figures=("$@")
 [[ ${#figures[@]} -gt 0 ]] || figures=("${all[@]}")
 for f in "${figures[@]}"; do
-    [[ " dem cellify pipe scaling memory campaign lammps-check " == *" $f "* ]] ||
-        die "unknown figure '$f' (dem cellify pipe scaling memory campaign lammps-check)"
+    [[ " dem cellify pipe scaling memory cores campaign lammps-check " == *" $f "* ]] ||
+        die "unknown figure '$f' (dem cellify pipe scaling memory cores campaign lammps-check)"
 done
 
 lmp=${LMP:-$(command -v lmp || echo none)}
@@ -55,6 +59,17 @@ read -r mem_short mem_long <<< "${MEMORY_STEPS:-1000000 30000000}"
 check_time=${CHECK_TIME:-1000}
 check_every=${CHECK_EVERY:-100}
 preset=${CAMPAIGN_PRESET:-quick}
+cpu=${BENCH_CPU:-0}
+# The CPUs this process may run on ("0-1,3" as taskset prints them), one a word.
+cpus=$(taskset -cp $$ | sed 's/.*: //' | tr ',' '\n' |
+       awk -F- '{ for (c = $1; c <= ($2 == "" ? $1 : $2); c++) printf "%d ", c }')
+[[ $cpu == none || " $cpus" == *" $cpu "* ]] || die "BENCH_CPU=$cpu: not one of the CPUs this process may use ($cpus)"
+# on CPU COMMAND...: COMMAND pinned to CPU (none: not pinned).
+on() {
+    local c=$1
+    shift
+    if [[ $c == none ]]; then "$@"; else taskset -c "$c" "$@"; fi
+}
 
 mkdir -p "$out/logs"
 describe=$("$bin/dem" --describe "$scene")
@@ -127,7 +142,7 @@ peer_setup() {
 peer() {
     local dir=$1
     shift
-    OMP_NUM_THREADS=1 "$lmp" -nocite -screen none -log "$dir/log.lammps" -in bench/lammps/uniform.in \
+    OMP_NUM_THREADS=1 on "$cpu" "$lmp" -nocite -screen none -log "$dir/log.lammps" -in bench/lammps/uniform.in \
         -var params "$dir/params.lmp" "$@" || failed LAMMPS "$dir/log.lammps"
     awk '/^lammps-peer: atoms/ && $3 != $5 {
         printf "bench: warning: LAMMPS lost %d of %d disks (%s)\n", $5 - $3, $5, FILENAME > "/dev/stderr" }' "$dir/log.lammps"
@@ -152,7 +167,7 @@ peer_rate() {
 fig_dem() {
     local r free="" fric="" peer_free=nan peer_fric=nan
     for ((r = 1; r <= repeat; r++)); do
-        "$bin/bench-dem" "$scene" "$dem_steps" > "$out/logs/bench-dem.log" 2> "$out/logs/bench-dem.err"
+        on "$cpu" "$bin/bench-dem" "$scene" "$dem_steps" > "$out/logs/bench-dem.log" 2> "$out/logs/bench-dem.err"
         free="$free $(awk '$2 == "frictionless" { for (k = 3; k <= NF; k++) if ($k == "steps/s") print $(k - 1) }' "$out/logs/bench-dem.log")"
         fric="$fric $(awk '$2 == "friction" { for (k = 3; k <= NF; k++) if ($k == "steps/s") print $(k - 1) }' "$out/logs/bench-dem.log")"
     done
@@ -167,7 +182,7 @@ fig_dem() {
 
 fig_cellify() {
     local rate
-    rate=$("$bin/bench-cellify" | awk '{ for (k = 2; k <= NF; k++) if ($k == "particle-frames/s") print $(k - 1) }')
+    rate=$(on "$cpu" "$bin/bench-cellify" | awk '{ for (k = 2; k <= NF; k++) if ($k == "particle-frames/s") print $(k - 1) }')
     record cellify "$rate" particle-frames/s ">= 3e8"
 }
 
@@ -176,9 +191,9 @@ fig_cellify() {
 fig_pipe() {
     local d r alone="" piped=""
     d=$(duration_of "$pipe_steps")
-    dem_alone() { "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" > /dev/null 2> "$out/logs/pipe-dem.log"; }
+    dem_alone() { on "$cpu" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" > /dev/null 2> "$out/logs/pipe-dem.log"; }
     dem_cellify() {
-        "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" 2> "$out/logs/pipe-dem.log" |
+        on "$cpu" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" 2> "$out/logs/pipe-dem.log" |
             "$bin/cellify" --blocks 32 > /dev/null 2> "$out/logs/pipe-cellify.log"
     }
     for ((r = 1; r <= repeat; r++)); do
@@ -208,10 +223,10 @@ fig_scaling() {
         steps=$(awk -v work="$scaling_work" -v n="$n" 'BEGIN { printf "%d\n", work / n }')
         best=""
         for ((r = 1; r <= repeat; r++)); do
-            seconds "$bin/dem" --no-progress "${sets[@]}" --equilibrate 2 --duration "$(duration_of "$steps")" \
+            seconds on "$cpu" "$bin/dem" --no-progress "${sets[@]}" --equilibrate 2 --duration "$(duration_of "$steps")" \
                 "$scene" > /dev/null 2> "$out/logs/scaling-$n.log"
             t_full=$elapsed
-            seconds "$bin/dem" --no-progress "${sets[@]}" --equilibrate 2 --duration "$dt" \
+            seconds on "$cpu" "$bin/dem" --no-progress "${sets[@]}" --equilibrate 2 --duration "$dt" \
                 "$scene" > /dev/null 2>> "$out/logs/scaling-$n.log"
             t_base=$elapsed
             best="$best $(awk -v a="$t_full" -v b="$t_base" -v s="$steps" -v n="$n" 'BEGIN { print 1e9 * (a - b) / (s * n) }')"
@@ -237,6 +252,30 @@ fig_memory() {
         record "memory-rss-$s-steps" "${rss[-1]}" kB -
     done
     record memory-long/short "$(awk -v a="${rss[1]}" -v b="${rss[0]}" 'BEGIN { print a / b }')" ratio "<= 1.05"
+}
+
+# The same dem run (the scene as the campaign runs it, pipe_steps steps)
+# pinned to each CPU in turn, the best of `repeat` passes each. The CPUs of
+# a virtual machine need not be equal (on the one of docs/performance.md
+# one runs dem ~20 % slower than the other), and that bounds the campaign's
+# speed-up: -j1 at best runs on the fastest CPU, -j2 on all, so no -j1/-jN
+# can exceed the sum of the rates over the fastest (the ceiling, info).
+fig_cores() {
+    local c r d best rates="" sum fastest
+    d=$(duration_of "$pipe_steps")
+    for c in $cpus; do
+        best=""
+        for ((r = 1; r <= repeat; r++)); do
+            seconds on "$c" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" > /dev/null 2> "$out/logs/cores-$c.log"
+            best="$best $elapsed"
+        done
+        rates="$rates $(awk -v s="$pipe_steps" -v t="$(min <<< "$best")" 'BEGIN { print s / t }')"
+        record "cores-cpu$c" "${rates##* }" steps/s -
+    done
+    fastest=$(max <<< "$rates")
+    sum=$(tr ' ' '\n' <<< "$rates" | awk 'NF { s += $1 } END { print s }')
+    record cores-slowest/fastest "$(awk -v a="$(min <<< "$rates")" -v b="$fastest" 'BEGIN { print a / b }')" ratio -
+    record "cores-ceiling-j1/j$(wc -w <<< "$cpus")" "$(awk -v a="$sum" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
 }
 
 # The quick uniform campaign from scratch with JOBS=2 and JOBS=1, each in a
