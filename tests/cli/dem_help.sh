@@ -9,11 +9,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 [ -x "$BIN/dem" ] || fail "no $BIN/dem"
 checked=0
-for src in "$SRC"/tools/*.cpp "$SRC"/tests/gen/*.cpp; do
-    [ -e "$src" ] || continue
-    name=$(basename "$src" .cpp)
-    case $src in */tests/gen/*) name=gen-$name ;; esac
-    [ -x "$BIN/$name" ] || continue
+for name in $(bash "$SRC/tests/support/built-tools.sh" "$BIN" "$SRC"); do
     rc=0
     "$BIN/$name" --help >"$scratch/out" 2>"$scratch/err" </dev/null || rc=$?
     [ "$rc" -eq 0 ] || fail "$name --help exited $rc: $(cat "$scratch/err")"

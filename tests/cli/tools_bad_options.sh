@@ -1,5 +1,5 @@
 #!/bin/bash
-# Every tool that is built (as dem_help.sh finds them) refuses an unknown
+# Every tool that is built (tests/support/built-tools.sh) refuses an unknown
 # option with exit 2 and one "TOOL: error: unrecognised option" line that
 # quotes it, also when the option holds Boost's placeholders (%option%,
 # %canonical_option%), on which Boost's own message never ends; and a value
@@ -26,11 +26,7 @@ refused() {
 
 [ -x "$BIN/dem" ] || fail "no $BIN/dem"
 checked=0
-for src in "$SRC"/tools/*.cpp "$SRC"/tests/gen/*.cpp; do
-    [ -e "$src" ] || continue
-    name=$(basename "$src" .cpp)
-    case $src in */tests/gen/*) name=gen-$name ;; esac
-    [ -x "$BIN/$name" ] || continue
+for name in $(bash "$SRC/tests/support/built-tools.sh" "$BIN" "$SRC"); do
     for option in --no-such-option '--x%canonical_option%' '--x%option%%original_token%'; do
         refused "$name" "unrecognised option '$option'" "$option"
     done
