@@ -1,5 +1,5 @@
 #!/bin/bash
-# Every tool (tools/NAME.cpp -> bin/NAME, tests/gen/NAME.cpp -> bin/gen-NAME)
+# Every tool (tests/support/built-tools.sh: tools/, tests/gen/, bench/)
 # that is built answers --help with exit 0 and a usage text on stdout.
 set -euo pipefail
 BIN=$1 SRC=$2
