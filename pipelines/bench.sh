@@ -186,18 +186,23 @@ fig_cellify() {
     record cellify "$rate" particle-frames/s ">= 3e8"
 }
 
+# dem_alone CPU LOG: dem on the scene as the campaign runs it (friction),
+# pipe_steps steps, pinned to CPU, stream to /dev/null, stderr to LOG.
+dem_alone() {
+    on "$1" "$bin/dem" --no-progress --equilibrate 0 --duration "$(duration_of "$pipe_steps")" "$scene" > /dev/null 2> "$2"
+}
+
 # dem alone and dem | cellify as the campaign runs them (real processes,
 # the scene as it is: friction), the best of `repeat` passes of each.
 fig_pipe() {
     local d r alone="" piped=""
     d=$(duration_of "$pipe_steps")
-    dem_alone() { on "$cpu" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" > /dev/null 2> "$out/logs/pipe-dem.log"; }
     dem_cellify() {
         on "$cpu" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" 2> "$out/logs/pipe-dem.log" |
             "$bin/cellify" --blocks 32 > /dev/null 2> "$out/logs/pipe-cellify.log"
     }
     for ((r = 1; r <= repeat; r++)); do
-        seconds dem_alone
+        seconds dem_alone "$cpu" "$out/logs/pipe-dem.log"
         alone="$alone $elapsed"
         seconds dem_cellify
         piped="$piped $elapsed"
@@ -261,12 +266,11 @@ fig_memory() {
 # speed-up: -j1 at best runs on the fastest CPU, -j2 on all, so no -j1/-jN
 # can exceed the sum of the rates over the fastest (the ceiling, info).
 fig_cores() {
-    local c r d best rates="" sum fastest
-    d=$(duration_of "$pipe_steps")
+    local c r best rates="" sum fastest
     for c in $cpus; do
         best=""
         for ((r = 1; r <= repeat; r++)); do
-            seconds on "$c" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" > /dev/null 2> "$out/logs/cores-$c.log"
+            seconds dem_alone "$c" "$out/logs/cores-$c.log"
             best="$best $elapsed"
         done
         rates="$rates $(awk -v s="$pipe_steps" -v t="$(min <<< "$best")" 'BEGIN { print s / t }')"
