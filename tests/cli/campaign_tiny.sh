@@ -44,18 +44,28 @@ campaign "$scratch/b" -j1
 same "$scratch/a" "$scratch/b" || { echo "FAIL: -j1 and -j2 differ"; exit 1; }
 echo "campaign -j1 = -j2"
 
-# Kill once the baseline and a few probe runs are done, then finish.
+# Kill once the baseline and a few probe runs are done, then finish. Every
+# run finished before the kill is kept, also one whose recipe make had not
+# yet seen end (.PRECIOUS in Makefile.pipeline; without it make deletes the
+# table, whose time stamp changed, and the run is done again).
 "${mk[@]}" OUT="$scratch/c" plan > /dev/null
 setsid "${mk[@]}" OUT="$scratch/c" -j1 "$scratch/c/report.md" > /dev/null 2>&1 &  # its own process group
 pid=$!
-for _ in $(seq 3000); do
-    [[ $(ls "$scratch/c/probe/"*.counts 2>/dev/null | wc -l) -ge 3 ]] && break
-    sleep 0.02
+# The poll is tight so that the kill often lands in that window: with the
+# table not precious, 8 kills in 10 at a poll of 0.5 ms lost it.
+seen=()
+for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
+    seen=("$scratch/c/probe/"*.counts)
+    [[ -e ${seen[0]} ]] || seen=()
+    ((${#seen[@]} >= 3)) && break
+    sleep 0.001
 done
 kill -TERM -- -"$pid"
 wait "$pid" 2>/dev/null || true
+((${#seen[@]} >= 3)) || { echo "FAIL: 3 probe runs did not finish within a minute"; exit 1; }
+for f in "${seen[@]}"; do [[ -e $f ]] || { echo "FAIL: ${f##*/}, finished before the kill, was deleted"; exit 1; }; done
 done_before=$(ls "$scratch/c/probe/"*.counts | wc -l)
-[[ $done_before -ge 3 && ! -e $scratch/c/report.md ]] || { echo "FAIL: the kill did not land mid-campaign ($done_before runs done)"; exit 1; }
+[[ ! -e $scratch/c/report.md ]] || { echo "FAIL: the kill did not land mid-campaign ($done_before runs done)"; exit 1; }
 stamp=$(stat -c '%n %Y %i' "$scratch/c/base/"*.counts "$scratch/c/probe/"*.counts)
 campaign "$scratch/c" -j2
 [[ $(stat -c '%n %Y %i' $(echo "$stamp" | awk '{ print $1 }')) == "$stamp" ]] || { echo "FAIL: finished runs were redone"; exit 1; }
