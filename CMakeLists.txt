@@ -11,6 +11,11 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 
 option(VT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 add_compile_options(-Wall -Wextra)
+# No a * b + c contracted into an FMA: the copies of a function for wider
+# vector units (lib/clones.hpp), some of which have FMA, must give the bits
+# of the baseline copy, and the trajectory of a seed the same bits on every
+# x86-64 machine. (GCC contracts by default, also with -std=c++17.)
+add_compile_options(-ffp-contract=off)
 # float-cast-overflow is not part of GCC's "undefined": a double too large
 # for the integer it is cast to (a cell index, a count) is undefined too.
 # -g1 (line tables, no locals): the sanitizers' reports are the same, with

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "clones.hpp"
 #include "errors.hpp"
 #include "io.hpp"
 
@@ -17,6 +18,19 @@ static_assert(sizeof(float) == 4 && sizeof(double) == 8, "f32/f64 expected");
 
 // A header longer than this is taken for a stream without end_header.
 static constexpr long max_header_lines = 100'000;
+
+// Whether some of the n floats is an infinity or a NaN (all exponent bits
+// set), from the bit patterns, which vectorise where floating-point
+// comparisons would not; compiled for AVX2 and AVX-512 too (clones.hpp).
+VT_VECTOR_CLONES static bool any_non_finite(const float* p, std::size_t n) {
+    std::uint32_t bad = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        std::uint32_t bits;
+        std::memcpy(&bits, p + k, sizeof bits);
+        bad |= (bits & 0x7f800000u) == 0x7f800000u;
+    }
+    return bad != 0;
+}
 
 std::string format_force_cell(const ForceCell& c) {
     return std::to_string(c.i) + " " + std::to_string(c.j) + " " + format_double(c.ex) + " " +
@@ -77,17 +91,20 @@ TrajectoryWriter::TrajectoryWriter(std::FILE* out, const Header& header, bool bi
 TrajectoryWriter::TrajectoryWriter(std::FILE* out, bool binary, long long particles, int fields, StreamPosition at)
     : out_(out), binary_(binary), values_(static_cast<std::size_t>(particles) * fields), written_(at.frames),
       bytes_(at.bytes) {
-    buf_.resize(binary ? 16 + 4 * values_ : 32 * (values_ + 2));
+    if (!binary) buf_.resize(32 * (values_ + 2));  // a text line; binary frames need none
 }
 
 void TrajectoryWriter::write(double t, double y_bottom, const float* data) {
     if (binary_) {
-        std::memcpy(buf_.data(), &t, 8);
-        std::memcpy(buf_.data() + 8, &y_bottom, 8);
-        std::memcpy(buf_.data() + 16, data, 4 * values_);
-        if (std::fwrite(buf_.data(), 1, buf_.size(), out_) != buf_.size())
+        // t and y_bottom, then the floats straight from the caller: one copy
+        // into stdio's buffer, not two; unlocked, the writer being the
+        // stream's only user (as the reader).
+        const double head[2] = {t, y_bottom};
+        const std::size_t floats = 4 * values_;
+        if (fwrite_unlocked(head, 1, sizeof head, out_) != sizeof head ||
+            fwrite_unlocked(data, 1, floats, out_) != floats)
             throw RuntimeFailure("writing the trajectory failed");
-        bytes_ += buf_.size();
+        bytes_ += sizeof head + floats;
     } else {
         char* p = buf_.data();
         p += std::snprintf(p, 64, "%.17g %.17g", t, y_bottom);
@@ -204,7 +221,7 @@ void TrajectoryReader::interpret_header() {
                          std::to_string(meta_.particles) + " particles");
     for (const auto& fc : h.all("force_cell")) meta_.forced.push_back(parse_force_cell(fc, where));
 
-    raw_.resize(meta_.binary ? 16 + 4 * static_cast<std::size_t>(meta_.particles) * meta_.fields() : 0);
+    frame_bytes_ = meta_.binary ? 16 + 4 * static_cast<std::size_t>(meta_.particles) * meta_.fields() : 0;
 }
 
 bool TrajectoryReader::next(Frame& f) {
@@ -219,21 +236,15 @@ bool TrajectoryReader::next(Frame& f) {
     bool ok = meta_.binary ? next_binary(f) : next_text(f);
     if (!ok) return false;
     // Non-finite values would silently poison every count downstream.
-    bool finite = std::isfinite(f.t) && std::isfinite(f.y_bottom);
-    unsigned bad = 0;
-    for (float v : f.data) {
-        std::uint32_t bits;
-        std::memcpy(&bits, &v, 4);
-        bad |= (bits & 0x7f800000u) == 0x7f800000u;
-    }
-    if (!finite || bad) {
+    const bool finite = std::isfinite(f.t) && std::isfinite(f.y_bottom);
+    if (!finite || any_non_finite(f.data.data(), f.data.size())) {
         std::size_t k = 0;
         while (k < f.data.size() && std::isfinite(f.data[k])) ++k;
         throw InputError(name_ + ": frame " + std::to_string(read_ + 1) + ": non-finite value" +
                          (finite ? " for particle " + std::to_string(k / meta_.fields() + 1) : " of t or y_bottom"));
     }
     ++read_;
-    bytes_ += meta_.binary ? raw_.size() : line_.size() + 1;
+    bytes_ += meta_.binary ? frame_bytes_ : line_.size() + 1;
     return true;
 }
 
@@ -246,14 +257,19 @@ bool TrajectoryReader::end_early(const std::string& detail) {
 }
 
 bool TrajectoryReader::next_binary(Frame& f) {
-    std::size_t got = std::fread(raw_.data(), 1, raw_.size(), in_);
-    if (got != raw_.size()) {
+    // t and y_bottom, then the floats straight into the frame: one copy out
+    // of stdio's buffer, not two.
+    // The reader is the stream's only user: no locking (fread_unlocked,
+    // as LineReader's getc_unlocked), which cost as much as the copy.
+    unsigned char head[16];
+    std::size_t got = fread_unlocked(head, 1, sizeof head, in_);
+    if (got == sizeof head) got += fread_unlocked(f.data.data(), 1, frame_bytes_ - sizeof head, in_);
+    if (got != frame_bytes_) {
         if (std::ferror(in_)) throw RuntimeFailure(name_ + ": read error");
         return end_early(got == 0 ? "end of data" : "a partial frame");
     }
-    std::memcpy(&f.t, raw_.data(), 8);
-    std::memcpy(&f.y_bottom, raw_.data() + 8, 8);
-    std::memcpy(f.data.data(), raw_.data() + 16, raw_.size() - 16);
+    std::memcpy(&f.t, head, 8);
+    std::memcpy(&f.y_bottom, head + 8, 8);
     return true;
 }
 

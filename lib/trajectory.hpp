@@ -94,7 +94,7 @@ private:
     std::size_t values_;
     long long written_ = 0;
     std::uint64_t bytes_ = 0;
-    std::vector<char> buf_;
+    std::vector<char> buf_;  // a text line
 };
 
 class TrajectoryReader {
@@ -128,7 +128,7 @@ private:
     std::uint64_t bytes_ = 0;
     long header_lines_ = 0;
     bool truncated_ = false;
-    std::vector<char> raw_;
+    std::size_t frame_bytes_ = 0;  // of a binary frame: t, y_bottom, the floats
     std::string line_;
 };
 

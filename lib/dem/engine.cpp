@@ -5,7 +5,7 @@
 #include <sstream>
 #include <type_traits>
 
-#include "dem/clones.hpp"
+#include "clones.hpp"
 #include "dem/laws.hpp"
 #include "dem/pair_law.hpp"
 #include "errors.hpp"

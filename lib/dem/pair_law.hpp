@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstddef>
 
-#include "dem/clones.hpp"
+#include "clones.hpp"
 #include "dem/laws.hpp"
 
 namespace vt {

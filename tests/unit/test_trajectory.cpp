@@ -249,6 +249,20 @@ TEST_CASE("trajectory: a truncated body is rejected, or kept with allow_truncate
     CHECK_THAT(input_error(make_stream(true) + "x"), Contains("after the 3 frames"));
 }
 
+TEST_CASE("trajectory: a binary frame cut at any byte is a partial frame", "[dem][trajectory]") {
+    // The reader takes a frame's t and y_bottom (16 bytes) and its floats in
+    // two reads: a cut in either, or between them, is the same partial frame.
+    const std::string full = make_stream(true);
+    const std::size_t frame = 16 + 4 * particles * fields;
+    const std::size_t third = full.size() - frame;
+    CHECK_THAT(input_error(full.substr(0, third)), Contains("truncated stream: end of data after 2 of 3 frames"));
+    for (std::size_t keep = 1; keep < frame; ++keep) {
+        INFO("bytes of the third frame kept: " << keep);
+        CHECK_THAT(input_error(full.substr(0, third + keep)),
+                   Contains("truncated stream: a partial frame after 2 of 3 frames"));
+    }
+}
+
 TEST_CASE("trajectory: a non-finite value is rejected, naming the frame and particle", "[dem][trajectory]") {
     std::vector<std::vector<float>> data = frames_data;
     File f = temp_stream();

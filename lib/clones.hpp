@@ -1,0 +1,24 @@
+#pragma once
+// Functions compiled several times, for wider vector units and for baseline
+// x86-64, the copy chosen when the program loads, by the CPU (GCC's
+// target_clones). The project compiles with -ffp-contract=off
+// (CMakeLists.txt), so no copy contracts a * b + c into an FMA and every
+// copy gives the same bits: IEEE addition, multiplication, division and
+// square root round alike at every vector width (tests/data/dem-golden.md5
+// holds dem's; cellify's counts are integers from the same arithmetic).
+// Clang 14, which builds the fuzz targets, does not multiversion templates,
+// and other CPUs have neither: there the functions are compiled once, for
+// the baseline, with the same bits.
+//
+// VT_CLONES (the simulator's sweeps and contact laws): AVX2. An AVX-512
+// copy gave the same bits and the same speed (bench-dem, 3 alternating
+// runs each, docs/performance.md, session 7), so it is not built.
+// VT_VECTOR_CLONES (the stream readers' and cellify's per-particle loops):
+// AVX-512 as well, which made bench-cellify 1.3 times faster there.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define VT_CLONES __attribute__((target_clones("avx2", "default")))
+#define VT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define VT_CLONES
+#define VT_VECTOR_CLONES
+#endif
