@@ -258,9 +258,9 @@ bool TrajectoryReader::end_early(const std::string& detail) {
 
 bool TrajectoryReader::next_binary(Frame& f) {
     // t and y_bottom, then the floats straight into the frame: one copy out
-    // of stdio's buffer, not two.
-    // The reader is the stream's only user: no locking (fread_unlocked,
-    // as LineReader's getc_unlocked), which cost as much as the copy.
+    // of stdio's buffer, not two; unlocked (as LineReader's getc_unlocked),
+    // the reader being the stream's only user: fread's lock cost as much as
+    // the copy.
     unsigned char head[16];
     std::size_t got = fread_unlocked(head, 1, sizeof head, in_);
     if (got == sizeof head) got += fread_unlocked(f.data.data(), 1, frame_bytes_ - sizeof head, in_);
