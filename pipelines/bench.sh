@@ -110,6 +110,7 @@ seconds() {
 }
 min() { tr ' ' '\n' | awk 'NF && (m == "" || $1 < m) { m = $1 } END { print m }'; }
 max() { tr ' ' '\n' | awk 'NF && (m == "" || $1 > m) { m = $1 } END { print m }'; }
+mean() { tr ' ' '\n' | awk 'NF { s += $1; n++ } END { print s / n }'; }
 
 # failed WHAT LOG: the end of LOG and a message; fatal.
 failed() {
@@ -193,24 +194,38 @@ dem_alone() {
 }
 
 # dem alone and dem | cellify as the campaign runs them (real processes,
-# the scene as it is: friction), the best of `repeat` passes of each.
+# the scene as it is: friction), the best of `repeat` passes of each. And
+# the CPU time of each side of the pipe (/usr/bin/time, the mean of the
+# passes): what the pipe costs beyond dem's user time (dem's system time,
+# cellify's user and system time), and the -j1/-j2 speed-up that leaves for
+# runs side by side on two equal CPUs: with -j1 all of it but dem's system
+# time runs on the idle CPU, with -j2 it takes time from the other run.
 fig_pipe() {
-    local d r alone="" piped=""
+    local d r alone="" piped="" du ds cu cs beyond="" ceiling=""
+    [[ -x /usr/bin/time ]] || die "/usr/bin/time: missing (Debian package time; scripts/install-deps installs it)"
     d=$(duration_of "$pipe_steps")
     dem_cellify() {
-        on "$cpu" "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" 2> "$out/logs/pipe-dem.log" |
-            "$bin/cellify" --blocks 32 > /dev/null 2> "$out/logs/pipe-cellify.log"
+        on "$cpu" /usr/bin/time -f '%U %S' -o "$out/logs/pipe-dem.cpu" \
+            "$bin/dem" --no-progress --equilibrate 0 --duration "$d" "$scene" 2> "$out/logs/pipe-dem.log" |
+            /usr/bin/time -f '%U %S' -o "$out/logs/pipe-cellify.cpu" \
+                "$bin/cellify" --blocks 32 > /dev/null 2> "$out/logs/pipe-cellify.log"
     }
     for ((r = 1; r <= repeat; r++)); do
         seconds dem_alone "$cpu" "$out/logs/pipe-dem.log"
         alone="$alone $elapsed"
         seconds dem_cellify
         piped="$piped $elapsed"
+        read -r du ds < <(tail -n 1 "$out/logs/pipe-dem.cpu")
+        read -r cu cs < <(tail -n 1 "$out/logs/pipe-cellify.cpu")
+        beyond="$beyond $(awk -v du="$du" -v ds="$ds" -v cu="$cu" -v cs="$cs" 'BEGIN { print 100 * (ds + cu + cs) / du }')"
+        ceiling="$ceiling $(awk -v du="$du" -v ds="$ds" -v cu="$cu" -v cs="$cs" 'BEGIN { print (du + ds) / ((du + ds + cu + cs) / 2) }')"
     done
     alone=$(min <<< "$alone") piped=$(min <<< "$piped")
     record pipe-dem-alone "$alone" s -
     record pipe-dem-cellify "$piped" s -
     record pipe-overhead "$(awk -v a="$alone" -v p="$piped" 'BEGIN { print 100 * (p / a - 1) }')" "% more wall time" "<= 15"
+    record pipe-cpu-beyond-dem "$(mean <<< "$beyond")" "% of dem's user time" -
+    record pipe-ceiling-j1/j2 "$(mean <<< "$ceiling")" speed-up -
 }
 
 # Cost per particle-step for wider vessels of the same depth: width and
