@@ -8,16 +8,9 @@
 set -euo pipefail
 BIN=$1 SRC=$2
 D=$SRC/tests/data
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect() {
-    local code=$1 pattern=$2 rc=0
-    shift 2
-    "$@" > "$tmp/out" 2> "$tmp/err" || rc=$?
-    [ "$rc" = "$code" ] || fail "$* exited $rc, expected $code; stderr: $(cat "$tmp/err")"
-    grep -q -- "$pattern" "$tmp/err" || fail "$*: stderr lacks '$pattern': $(cat "$tmp/err")"
-}
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+source "$SRC/tests/support/expect.sh"
 # get FILE COLUMN CONDITION: the column of the row(s) where the awk CONDITION
 # (on named columns c["name"]) holds.
 get() {
@@ -34,75 +27,75 @@ check() {  # check FILE COLUMN CONDITION EXPECTED (a number, or a word compared 
     else [ "$v" = "$4" ] || fail "$1 $3: $2 = $v, expected $4"; fi
 }
 
-"$BIN/einstein" "$D/einstein-flags-base.counts" > "$tmp/base.flow"
-head -1 "$tmp/base.flow" | grep -q '^# vibrotemp-flow 1$' || fail "not a flow table"
-grep -q "^i	j	occupancy	Jx	Jx_err	Jy	Jy_err	Pxout	Pyout	ex	ey	Pperp	Pperp_err	flag$" "$tmp/base.flow" ||
+"$BIN/einstein" "$D/einstein-flags-base.counts" > "$scratch/base.flow"
+head -1 "$scratch/base.flow" | grep -q '^# vibrotemp-flow 1$' || fail "not a flow table"
+grep -q "^i	j	occupancy	Jx	Jx_err	Jy	Jy_err	Pxout	Pyout	ex	ey	Pperp	Pperp_err	flag$" "$scratch/base.flow" ||
     fail "flow columns"
-grep -q '^# base_file .*einstein-flags-base.counts$' "$tmp/base.flow" || fail "base_file line"
-grep -q '^# program einstein ' "$tmp/base.flow" || fail "provenance"
+grep -q '^# base_file .*einstein-flags-base.counts$' "$scratch/base.flow" || fail "base_file line"
+grep -q '^# program einstein ' "$scratch/base.flow" || fail "provenance"
 c1='$c["i"] == 1'; c2='$c["i"] == 2'; c3='$c["i"] == 3'
-check "$tmp/base.flow" flag "$c1" empty
-check "$tmp/base.flow" occupancy "$c1" 0
-for col in Jx Jx_err Jy Jy_err Pxout Pyout ex ey Pperp Pperp_err; do check "$tmp/base.flow" $col "$c1" nan; done
-check "$tmp/base.flow" flag "$c2" flow_unresolved
-check "$tmp/base.flow" Jx "$c2" 0
-for col in ex ey Pperp Pperp_err; do check "$tmp/base.flow" $col "$c2" nan; done
-check "$tmp/base.flow" flag "$c3" ok
-check "$tmp/base.flow" occupancy "$c3" 400
-check "$tmp/base.flow" Jx "$c3" 0.2
-check "$tmp/base.flow" Jx_err "$c3" 0
-check "$tmp/base.flow" Jy "$c3" 0
-check "$tmp/base.flow" Pxout "$c3" 0.4
-check "$tmp/base.flow" Pyout "$c3" 0.2
-check "$tmp/base.flow" ex "$c3" 0
-check "$tmp/base.flow" ey "$c3" 1
-check "$tmp/base.flow" Pperp "$c3" 0.2
+check "$scratch/base.flow" flag "$c1" empty
+check "$scratch/base.flow" occupancy "$c1" 0
+for col in Jx Jx_err Jy Jy_err Pxout Pyout ex ey Pperp Pperp_err; do check "$scratch/base.flow" $col "$c1" nan; done
+check "$scratch/base.flow" flag "$c2" flow_unresolved
+check "$scratch/base.flow" Jx "$c2" 0
+for col in ex ey Pperp Pperp_err; do check "$scratch/base.flow" $col "$c2" nan; done
+check "$scratch/base.flow" flag "$c3" ok
+check "$scratch/base.flow" occupancy "$c3" 400
+check "$scratch/base.flow" Jx "$c3" 0.2
+check "$scratch/base.flow" Jx_err "$c3" 0
+check "$scratch/base.flow" Jy "$c3" 0
+check "$scratch/base.flow" Pxout "$c3" 0.4
+check "$scratch/base.flow" Pyout "$c3" 0.2
+check "$scratch/base.flow" ex "$c3" 0
+check "$scratch/base.flow" ey "$c3" 1
+check "$scratch/base.flow" Pperp "$c3" 0.2
 
 "$BIN/einstein" --base "$D/einstein-flags-base.counts" "$D/einstein-flags-probe-a.counts" \
-    "$D/einstein-flags-probe-b.counts" > "$tmp/t.temps"
-head -1 "$tmp/t.temps" | grep -q '^# vibrotemp-temps 1$' || fail "not a temps table"
-grep -q "^i	j	f_over_mg	f	Jperp	Jperp_err	Pperp	T	T_err	flag$" "$tmp/t.temps" || fail "temps columns"
-[ "$(grep -vc '^#' "$tmp/t.temps")" = 5 ] || fail "expected 4 rows: $(cat "$tmp/t.temps")"
-[ "$(grep -c '^# force_cell ' "$tmp/t.temps")" = 4 ] || fail "the force_cell lines should be listed"
-check "$tmp/t.temps" flag "$c3"' && $c["f_over_mg"] == 0.1' ok
-check "$tmp/t.temps" f "$c3"' && $c["f_over_mg"] == 0.1' 1
-check "$tmp/t.temps" Jperp "$c3"' && $c["f_over_mg"] == 0.1' 0.1
-check "$tmp/t.temps" Pperp "$c3"' && $c["f_over_mg"] == 0.1' 0.2
-check "$tmp/t.temps" T "$c3"' && $c["f_over_mg"] == 0.1' 1
-check "$tmp/t.temps" T_err "$c3"' && $c["f_over_mg"] == 0.1' 0
-check "$tmp/t.temps" flag "$c1" empty
-check "$tmp/t.temps" T "$c1" nan
-check "$tmp/t.temps" flag "$c3"' && $c["f_over_mg"] == 0.2' drift_negative
-check "$tmp/t.temps" Jperp "$c3"' && $c["f_over_mg"] == 0.2' -0.1
-check "$tmp/t.temps" T "$c3"' && $c["f_over_mg"] == 0.2' nan
-check "$tmp/t.temps" flag "$c2" drift_unresolved
-check "$tmp/t.temps" Jperp "$c2" 0.0025
-err=$(get "$tmp/t.temps" Jperp_err "$c2")
+    "$D/einstein-flags-probe-b.counts" > "$scratch/t.temps"
+head -1 "$scratch/t.temps" | grep -q '^# vibrotemp-temps 1$' || fail "not a temps table"
+grep -q "^i	j	f_over_mg	f	Jperp	Jperp_err	Pperp	T	T_err	flag$" "$scratch/t.temps" || fail "temps columns"
+[ "$(grep -vc '^#' "$scratch/t.temps")" = 5 ] || fail "expected 4 rows: $(cat "$scratch/t.temps")"
+[ "$(grep -c '^# force_cell ' "$scratch/t.temps")" = 4 ] || fail "the force_cell lines should be listed"
+check "$scratch/t.temps" flag "$c3"' && $c["f_over_mg"] == 0.1' ok
+check "$scratch/t.temps" f "$c3"' && $c["f_over_mg"] == 0.1' 1
+check "$scratch/t.temps" Jperp "$c3"' && $c["f_over_mg"] == 0.1' 0.1
+check "$scratch/t.temps" Pperp "$c3"' && $c["f_over_mg"] == 0.1' 0.2
+check "$scratch/t.temps" T "$c3"' && $c["f_over_mg"] == 0.1' 1
+check "$scratch/t.temps" T_err "$c3"' && $c["f_over_mg"] == 0.1' 0
+check "$scratch/t.temps" flag "$c1" empty
+check "$scratch/t.temps" T "$c1" nan
+check "$scratch/t.temps" flag "$c3"' && $c["f_over_mg"] == 0.2' drift_negative
+check "$scratch/t.temps" Jperp "$c3"' && $c["f_over_mg"] == 0.2' -0.1
+check "$scratch/t.temps" T "$c3"' && $c["f_over_mg"] == 0.2' nan
+check "$scratch/t.temps" flag "$c2" drift_unresolved
+check "$scratch/t.temps" Jperp "$c2" 0.0025
+err=$(get "$scratch/t.temps" Jperp_err "$c2")
 awk -v e="$err" 'BEGIN {exit !(e > 0.0137684 && e < 0.0137694)}' || fail "Jperp_err of (2,1) is $err, not 0.0137689"
-check "$tmp/t.temps" T "$c2" nan
-! grep -v '^#' "$tmp/base.flow" "$tmp/t.temps" | grep -qiw inf || fail "inf in a table"
+check "$scratch/t.temps" T "$c2" nan
+! grep -v '^#' "$scratch/base.flow" "$scratch/t.temps" | grep -qiw inf || fail "inf in a table"
 
 # One block: every error is nan and flagged.
-"$BIN/cellify" --blocks 1 "$D/cellify-hand.traj" > "$tmp/one.counts" 2> /dev/null
-"$BIN/einstein" "$tmp/one.counts" > "$tmp/one.flow"
-[ "$(get "$tmp/one.flow" flag '$c["occupancy"] > 0' | sort -u)" = too_few_blocks ] ||
-    fail "one block should give too_few_blocks: $(cat "$tmp/one.flow")"
-! grep -v '^#' "$tmp/one.flow" | grep -qiw inf || fail "inf in the one-block flow"
+"$BIN/cellify" --blocks 1 "$D/cellify-hand.traj" > "$scratch/one.counts" 2> /dev/null
+"$BIN/einstein" "$scratch/one.counts" > "$scratch/one.flow"
+[ "$(get "$scratch/one.flow" flag '$c["occupancy"] > 0' | sort -u)" = too_few_blocks ] ||
+    fail "one block should give too_few_blocks: $(cat "$scratch/one.flow")"
+! grep -v '^#' "$scratch/one.flow" | grep -qiw inf || fail "inf in the one-block flow"
 
 # Grids and roles.
-"$BIN/cellify" --blocks 2 --nx 4 "$D/cellify-hand.traj" > "$tmp/nx4.counts" 2> /dev/null
-"$BIN/cellify" --blocks 2 "$D/cellify-hand.traj" > "$tmp/nx3.counts" 2> /dev/null
-expect 2 "nx3.counts and .*nx4.counts describe different scenes or grids: 'grid'" "$BIN/einstein" "$tmp/nx3.counts" "$tmp/nx4.counts"
-expect 2 "nx3.counts and .*probe-a.counts describe different scenes or grids" "$BIN/einstein" --base "$tmp/nx3.counts" "$D/einstein-flags-probe-a.counts"
+"$BIN/cellify" --blocks 2 --nx 4 "$D/cellify-hand.traj" > "$scratch/nx4.counts" 2> /dev/null
+"$BIN/cellify" --blocks 2 "$D/cellify-hand.traj" > "$scratch/nx3.counts" 2> /dev/null
+expect 2 "nx3.counts and .*nx4.counts describe different scenes or grids: 'grid'" "$BIN/einstein" "$scratch/nx3.counts" "$scratch/nx4.counts"
+expect 2 "nx3.counts and .*probe-a.counts describe different scenes or grids" "$BIN/einstein" --base "$scratch/nx3.counts" "$D/einstein-flags-probe-a.counts"
 expect 2 "differ in 'force_cell'" "$BIN/einstein" "$D/einstein-flags-base.counts" "$D/einstein-flags-probe-a.counts"
 expect 0 'flow of forced runs' "$BIN/einstein" "$D/einstein-flags-probe-a.counts"
 expect 2 'given with --base' "$BIN/einstein" --base "$D/einstein-flags-probe-a.counts" "$D/einstein-flags-probe-b.counts"
 expect 2 'no force_cell lines' "$BIN/einstein" --base "$D/einstein-flags-base.counts" "$D/einstein-flags-base.counts"
 expect 2 'no probe counts file' "$BIN/einstein" --base "$D/einstein-flags-base.counts"
 expect 2 'no counts file given' "$BIN/einstein"
-expect 2 'cannot open' "$BIN/einstein" "$tmp/missing.counts"
-expect 2 'expected a counts table' "$BIN/einstein" "$tmp/base.flow"
+expect 2 'cannot open' "$BIN/einstein" "$scratch/missing.counts"
+expect 2 'expected a counts table' "$BIN/einstein" "$scratch/base.flow"
 expect 2 'see --help' "$BIN/einstein" --no-such-option "$D/einstein-flags-base.counts"
-"$BIN/einstein" --help > "$tmp/help" || fail "einstein --help failed"
-grep -q 'Example' "$tmp/help" || fail "--help lacks an example"
+"$BIN/einstein" --help > "$scratch/help" || fail "einstein --help failed"
+grep -q 'Example' "$scratch/help" || fail "--help lacks an example"
 echo "einstein flags: ok"

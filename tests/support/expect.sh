@@ -1,0 +1,26 @@
+# Sourced by the CLI tests: run a command and check how it ended. The test
+# sets `scratch`, a directory, where the command's stdout and stderr go
+# (scratch/out, scratch/err); patterns are grep's basic regular expressions.
+
+# fail MESSAGE: the test fails, saying why.
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# expect CODE PATTERN CMD...: CMD exits with CODE and its stderr matches PATTERN.
+expect() {
+    local code=$1 pattern=$2 rc=0
+    shift 2
+    "$@" > "$scratch/out" 2> "$scratch/err" || rc=$?
+    [ "$rc" = "$code" ] || fail "$* exited $rc, expected $code; stderr: $(cat "$scratch/err")"
+    grep -q -- "$pattern" "$scratch/err" || fail "$*: stderr lacks '$pattern': $(cat "$scratch/err")"
+}
+
+# refused TOOL PATTERN ARGS...: $BIN/TOOL ARGS is refused as bad input or
+# usage: exit 2, an error line 'TOOL: error: ...', PATTERN on stderr, and no
+# data on stdout (a header comment at most).
+refused() {
+    local tool=$1 pattern=$2
+    shift 2
+    expect 2 "$pattern" "$BIN/$tool" "$@"
+    grep -q "^$tool: error: " "$scratch/err" || fail "$tool $*: no '$tool: error:' line: $(cat "$scratch/err")"
+    ! grep -q '^[^#]' "$scratch/out" || fail "$tool $*: wrote data to stdout"
+}
