@@ -15,12 +15,13 @@ expect() {
 }
 
 # refused TOOL PATTERN ARGS...: $BIN/TOOL ARGS is refused as bad input or
-# usage: exit 2, an error line 'TOOL: error: ...', PATTERN on stderr, and no
-# data on stdout (a header comment at most).
+# usage within 10 s (a refusal is immediate; 124 means it hung): exit 2, an
+# error line 'TOOL: error: ...', PATTERN on stderr, and no data on stdout (a
+# header comment at most).
 refused() {
     local tool=$1 pattern=$2
     shift 2
-    expect 2 "$pattern" "$BIN/$tool" "$@"
+    expect 2 "$pattern" timeout 10 "$BIN/$tool" "$@"
     grep -q "^$tool: error: " "$scratch/err" || fail "$tool $*: no '$tool: error:' line: $(cat "$scratch/err")"
     ! grep -q '^[^#]' "$scratch/out" || fail "$tool $*: wrote data to stdout"
 }
