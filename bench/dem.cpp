@@ -37,11 +37,11 @@ int main(int argc, char** argv) {
         if (steps < 1) throw vt::InputError("STEPS: expected at least 1, found " + args[1]);
         std::FILE* null = std::fopen("/dev/null", "wb");
         if (!null) throw vt::RuntimeFailure("cannot open /dev/null");
+        // The time step does not depend on friction: STEPS steps are one duration for both.
+        const double duration = static_cast<double>(steps) * vt::load_scene(scene_path, {}).dt;
         for (const char* mu : {"0", "0.5"}) {
             vt::SimulationRequest req;
             req.scene_path = scene_path;
-            const vt::Scene probe = vt::load_scene(scene_path, {});
-            const double duration = static_cast<double>(steps) * probe.dt;
             req.overrides = {std::string("friction.mu=") + mu, "run.equilibrate=0",
                              "run.duration=" + std::to_string(duration)};
             const vt::Scene scene = vt::load_scene(scene_path, req.overrides);

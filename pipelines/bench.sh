@@ -110,6 +110,7 @@ seconds() {
 }
 min() { tr ' ' '\n' | awk 'NF && (m == "" || $1 < m) { m = $1 } END { print m }'; }
 max() { tr ' ' '\n' | awk 'NF && (m == "" || $1 > m) { m = $1 } END { print m }'; }
+sum() { tr ' ' '\n' | awk 'NF { s += $1 } END { print s }'; }
 mean() { tr ' ' '\n' | awk 'NF { s += $1; n++ } END { print s / n }'; }
 
 # failed WHAT LOG: the end of LOG and a message; fatal.
@@ -281,7 +282,7 @@ fig_memory() {
 # speed-up: -j1 at best runs on the fastest CPU, -j2 on all, so no -j1/-jN
 # can exceed the sum of the rates over the fastest (the ceiling, info).
 fig_cores() {
-    local c r best rates="" sum fastest
+    local c r best rates="" total fastest
     for c in $cpus; do
         best=""
         for ((r = 1; r <= repeat; r++)); do
@@ -292,9 +293,9 @@ fig_cores() {
         record "cores-cpu$c" "${rates##* }" steps/s -
     done
     fastest=$(max <<< "$rates")
-    sum=$(tr ' ' '\n' <<< "$rates" | awk 'NF { s += $1 } END { print s }')
+    total=$(sum <<< "$rates")
     record cores-slowest/fastest "$(awk -v a="$(min <<< "$rates")" -v b="$fastest" 'BEGIN { print a / b }')" ratio -
-    record "cores-ceiling-j1/j$(wc -w <<< "$cpus")" "$(awk -v a="$sum" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
+    record "cores-ceiling-j1/j$(wc -w <<< "$cpus")" "$(awk -v a="$total" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
 }
 
 # The quick uniform campaign from scratch with JOBS=2 and JOBS=1, each in a
