@@ -4,7 +4,8 @@
 # resuming a campaign"). Both processes checkpoint, to CKPT.dem and
 # CKPT.cellify, every EVERY time units of the stream and when stopped by
 # SIGINT or SIGTERM (which this script passes on to both, whoever sent it:
-# make passes SIGTERM to its own children only).
+# make passes SIGTERM to its own children only). The pipe between them is a
+# FIFO, CKPT.fifo, there while they run.
 #
 # Run again after a stop, it resumes from the latest pair of checkpoints
 # (each process keeps its previous one as .prev) that stand at the same byte
@@ -15,7 +16,8 @@
 # appended across resumes.
 #
 # Usage: pipelines/checkpointed.sh CKPT LOG EVERY PRODUCER [ARGS...] -- CELLIFY [ARGS...]
-# Exit status: the pipeline's; 3 = stopped, checkpoints kept for the next run.
+# Exit status: the pipeline's (as with pipefail), or 3 once stopped by a
+# signal, checkpoints kept for the next run. Linux: it reads /proc.
 set -euo pipefail
 [[ $# -ge 6 ]] || { echo "checkpointed.sh: error: usage: CKPT LOG EVERY PRODUCER... -- CELLIFY..." >&2; exit 2; }
 ckpt=$1 log=$2 every=$3
@@ -54,22 +56,58 @@ pair() {
     done | tail -1
 }
 
-# The pipeline runs in the background so that the trap runs while it does.
-stopping=0 traps=0
-trap 'stopping=1; traps=$((traps + 1)); kill -TERM %% 2>/dev/null || true' INT TERM
+# The two processes run in the background, joined by a FIFO, so that the
+# trap runs while they do, with a pid each. Under trapped signals bash 5.2's
+# wait is no guide: it returns 128+n early when one comes (POSIX), but also
+# at once when one came between two waits, and -1, the status lost, when the
+# process ended meanwhile. So a process has ended only once it is no longer
+# this shell's child, and a run that was signalled is stopped (3), whatever
+# wait says; without a signal, wait gives the statuses.
+stopping=0 pids=()
+trap 'stopping=1; signal_pids' INT TERM
+# Whether PID is still this shell's child, running or not yet reaped (its
+# pid, once reaped, may be another process's).
+is_child() {
+    local stat
+    read -r stat 2>/dev/null <"/proc/$1/stat" || return 1
+    stat=${stat##*) }  # after "PID (COMMAND) ": STATE PPID ...
+    stat=${stat#* }
+    [[ ${stat%% *} == "$$" ]]
+}
+signal_pids() {
+    local p
+    for p in "${pids[@]}"; do is_child "$p" && kill -TERM "$p" 2>/dev/null || true; done
+}
+# ended PID: waits for it to end; sets ended_status (bash keeps the status
+# of an ended single-process job for a later wait).
+ended() {
+    while is_child "$1"; do wait "$1" || true; done
+    ended_status=0
+    wait "$1" || ended_status=$?
+}
 run() {  # run [--resume DEM_CKPT --resume CELLIFY_CKPT]: sets status
     status=3
     [[ $stopping == 0 ]] || return 0  # signalled before the pipeline started
     local dem_resume=() cellify_resume=()
     [[ $# -eq 0 ]] || { dem_resume=("$1" "$2"); cellify_resume=("$3" "$4"); }
-    "${producer[@]}" "${dem_resume[@]}" --checkpoint "$ckpt.dem" --checkpoint-every "$every" 2>>"$log" |
-        "${counter[@]}" "${cellify_resume[@]}" --checkpoint "$ckpt.cellify" --checkpoint-every "$every" 2>>"$log" &
-    local pid=$! before
-    while :; do
-        before=$traps status=0
-        wait "$pid" || status=$?
-        [[ $traps == "$before" ]] && break  # not a trapped signal: the pipeline ended
-    done
+    rm -f "$ckpt.fifo"
+    mkfifo "$ckpt.fifo" 2>/dev/null || {
+        echo "checkpointed.sh: error: $ckpt.fifo: cannot make the FIFO between the two processes (a file system without FIFOs?)" >&2
+        exit 1
+    }
+    "${producer[@]}" "${dem_resume[@]}" --checkpoint "$ckpt.dem" --checkpoint-every "$every" >"$ckpt.fifo" 2>>"$log" &
+    pids=($!)
+    "${counter[@]}" "${cellify_resume[@]}" --checkpoint "$ckpt.cellify" --checkpoint-every "$every" <"$ckpt.fifo" 2>>"$log" &
+    pids+=($!)
+    [[ $stopping == 0 ]] || signal_pids  # a stop that came while they started
+    # The pipeline's status as with pipefail: the counter's, unless it is 0.
+    ended "${pids[0]}"
+    status=$ended_status
+    ended "${pids[1]}"
+    ((ended_status == 0)) || status=$ended_status
+    [[ $stopping == 0 ]] || status=3
+    pids=()
+    rm -f "$ckpt.fifo"
 }
 fresh() {
     rm -f "$ckpt".dem "$ckpt".dem.* "$ckpt".cellify "$ckpt".cellify.*
