@@ -4,11 +4,7 @@
 # m_eff = m/2 disk-disk, m disk-wall), dem's state as the data file, a
 # multi-species scene refused. Where lmp is installed, the input runs a few
 # steps without losing a disk. Not a benchmark: nothing is timed.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli-test.sh" "$@"
 params=$SRC/bench/lammps/params.sh
 scene=$SRC/pipelines/scenes/uniform.ini
 

@@ -7,11 +7,7 @@
 # an undisturbed campaign. An einstein that fails after half its table
 # leaves no flow table and no flow.tsv.tmp either. (The goal is the flow
 # table, which needs the baseline runs only.)
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli-test.sh" "$@"
 build=$(cd "$BIN/.." && pwd)
 mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES=0.2 SEED=5)
 

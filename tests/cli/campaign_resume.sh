@@ -14,10 +14,7 @@
 #   are gone once the runs' tables have landed.
 # The probe runs, which only have to finish alike in both campaigns, are 5
 # time units instead of the preset's 30.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 build=$(cd "$BIN/.." && pwd)
 mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES=0.5 SEED=5 BASE_DURATION=300
     PROBE_DURATION=5 CHECKPOINT_EVERY=50)

@@ -8,9 +8,7 @@
 # depends on their length (the baseline, which decides which cells have a
 # flow direction, keeps the preset's 40), and they were two thirds of the
 # test's time.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 build=$(cd "$BIN/.." && pwd)
 mk=(make -s -C "$SRC" -f Makefile.pipeline BUILD="$build" PRESET=tiny FORCES="0.2 0.5" PROBE_DURATION=10 SEED=5)
 tables=(flow.tsv temps.tsv teff.tsv t0.tsv)

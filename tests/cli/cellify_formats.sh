@@ -3,10 +3,7 @@
 # counts; a truncated stream is refused (exit 2 and a message) unless
 # --allow-truncated, which keeps the complete frames and says so; the grid can
 # be overridden and must come from somewhere; --help exits 0, bad options 2.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 source "$SRC/tests/support/expect.sh"
 gen=("$BIN/gen-walkers" --nx 4 --ny 3 --ell 0.5 --walkers 30 --frames 400 --drift-x 0.05
      --amplitude 0.7 --omega 3 --seed 11)

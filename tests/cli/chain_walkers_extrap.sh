@@ -11,23 +11,20 @@
 # generator's random stream changes).
 # The force is applied along the exact perpendicular (0, 1) of the drift, so
 # no leak of the drift into J_perp (an error of e_perp) enters the test.
-set -euo pipefail
-BIN=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 walkers() { "$BIN/gen-walkers" --nx 6 --ny 3 --walkers 900 --frames 20000 --drift-x 0.04 --gravity 1 \
     --temperature 1 "$@"; }
 
-walkers --seed 11 | "$BIN/cellify" > "$tmp/base.counts" 2> /dev/null
-"$BIN/einstein" "$tmp/base.counts" > "$tmp/base.flow"
+walkers --seed 11 | "$BIN/cellify" > "$scratch/base.counts" 2> /dev/null
+"$BIN/einstein" "$scratch/base.counts" > "$scratch/base.flow"
 seed=20
 for f in 0.1 0.2 0.4 0.5; do
     seed=$((seed + 1))
-    walkers --seed $seed --force "2 2 0 1 $f" --force "5 2 0 1 $f" | "$BIN/cellify" > "$tmp/p$f.counts" 2> /dev/null
-    "$BIN/einstein" --base "$tmp/base.counts" "$tmp/p$f.counts" > "$tmp/p$f.temps"
+    walkers --seed $seed --force "2 2 0 1 $f" --force "5 2 0 1 $f" | "$BIN/cellify" > "$scratch/p$f.counts" 2> /dev/null
+    "$BIN/einstein" --base "$scratch/base.counts" "$scratch/p$f.counts" > "$scratch/p$f.temps"
 done
-"$BIN/extrap" "$tmp"/p0.1.temps "$tmp"/p0.2.temps "$tmp"/p0.4.temps "$tmp"/p0.5.temps > "$tmp/w.teff"
-"$BIN/correct" --flow "$tmp/base.flow" "$tmp/w.teff" > "$tmp/w.t0"
+"$BIN/extrap" "$scratch"/p0.1.temps "$scratch"/p0.2.temps "$scratch"/p0.4.temps "$scratch"/p0.5.temps > "$scratch/w.teff"
+"$BIN/correct" --flow "$scratch/base.flow" "$scratch/w.teff" > "$scratch/w.t0"
 
 awk -F'\t' '
     /^#/ { next }
@@ -36,7 +33,7 @@ awk -F'\t' '
       if ($9 != "ok" || $8 != 4) { print "  expected flag ok and n 4"; bad = 1 }
       d = $3 - 1; if (d < 0) d = -d
       if (!(d < 3 * $4)) { print "  Teff is not within 3 sigma of T = 1"; bad = 1 } }
-    END { if (n != 2) { print "expected 2 cells, found " n; bad = 1 }; exit bad }' "$tmp/w.teff"
+    END { if (n != 2) { print "expected 2 cells, found " n; bad = 1 }; exit bad }' "$scratch/w.teff"
 awk -F'\t' -v t0=$(awk 'BEGIN { printf "%.17g", 1 + sqrt(2) }') '
     /^#/ { next }
     $1 == "i" { next }
@@ -46,4 +43,4 @@ awk -F'\t' -v t0=$(awk 'BEGIN { printf "%.17g", 1 + sqrt(2) }') '
       if (!(s < 4 * $10)) { print "  S is not within 4 sigma of 0"; bad = 1 }
       d = $7 - t0; if (d < 0) d = -d
       if (!(d < 4 * $8)) { print "  T0 is not within 4 sigma of (1+sqrt2) T"; bad = 1 } }
-    END { if (n != 2) { print "expected 2 cells, found " n; bad = 1 }; exit bad }' "$tmp/w.t0"
+    END { if (n != 2) { print "expected 2 cells, found " n; bad = 1 }; exit bad }' "$scratch/w.t0"

@@ -13,7 +13,6 @@
 #    latest pair at the same byte (or starts afresh) and gives the same
 #    table; given checkpoints of two different frames, or of another seed,
 #    it starts afresh, says so in the log, and gives the same table.
-set -euo pipefail
 source "$2/tests/support/checkpoint-test.sh" "$@"
 every=(--checkpoint-every 0.4)
 

@@ -7,7 +7,6 @@
 # continue its checkpoint's (another frame, or a fresh stream with its
 # header), on an empty continuation, from a truncated checkpoint; and the
 # options that contradict.
-set -euo pipefail
 source "$2/tests/support/checkpoint-test.sh" "$@"
 common=(--no-progress --equilibrate 0.2)
 run=("${common[@]}" --duration 1 --seed 3)

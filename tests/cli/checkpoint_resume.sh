@@ -12,7 +12,6 @@
 #    first frame at or after each multiple of --checkpoint-every;
 # 3. SIGTERM while running, twice in a chain for dem, once for probe: exit 3
 #    after a whole frame, and the resumed pieces are the uninterrupted stream.
-set -euo pipefail
 source "$2/tests/support/checkpoint-test.sh" "$@"
 short=(--no-progress --equilibrate 5 --duration 2)  # the state at the walls long changed since the start
 probing=(--direction 0,1 --cells "4,5 8,5" --f-over-mg 0.5)

@@ -8,10 +8,7 @@
 # storm in 7 of 30 trials, and campaign_resume twice saw it end before
 # cellify had. Without signals its status is the pipeline's under pipefail.
 # CHECKPOINTED (default SRC/pipelines/checkpointed.sh) tries another runner.
-set -euo pipefail
-SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 source "$SRC/tests/support/expect.sh"
 run=${CHECKPOINTED:-$SRC/pipelines/checkpointed.sh}
 

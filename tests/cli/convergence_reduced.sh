@@ -21,12 +21,8 @@
 # freedom from nan are left to the Release build, and the rest is checked
 # as above. The reduced campaign costs 3 minutes of core time under
 # AddressSanitizer, the smoke one 40 s.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 cd "$SRC"
-fail() { echo "FAIL: $*" >&2; exit 1; }
 # rows of a table without its '#' lines and column line
 rows() { awk -F'\t' '!/^#/ && ++n > 1' "$1"; }
 mode=reduced

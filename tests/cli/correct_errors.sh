@@ -1,10 +1,7 @@
 #!/usr/bin/env bash
 # correct: --help, and every refusal exits 2 with a message naming the file.
-set -euo pipefail
-BIN=$1 SRC=$2
+source "$2/tests/support/cli-test.sh" "$@"
 D=$SRC/tests/data
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
 source "$SRC/tests/support/expect.sh"
 TEFF=$D/extrap-golden.teff FLOW=$D/correct-flow.tsv
 

@@ -6,12 +6,8 @@
 # change made for speed keeps the trajectory bit for bit; one that changes
 # it must say why and re-measure docs/physics.md, then record the new
 # values here).
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # The stream after its header, from the byte after "end_header\n".
 body() {

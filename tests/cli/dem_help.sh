@@ -1,11 +1,7 @@
 #!/bin/bash
 # Every tool (tests/support/built-tools.sh: tools/, tests/gen/, bench/)
 # that is built answers --help with exit 0 and a usage text on stdout.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli-test.sh" "$@"
 
 [ -x "$BIN/dem" ] || fail "no $BIN/dem"
 checked=0

@@ -2,12 +2,8 @@
 # dem refuses bad scenes with exit 2 and a message naming the key: an
 # unknown key, a missing required key, a contradictory pair (k and e), a
 # bad --set, too few steps per contact; nothing on stdout.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # expect_refusal WHAT PATTERN ARGS...: dem ARGS exits 2, says PATTERN on stderr, writes nothing on stdout.
 expect_refusal() {

@@ -4,12 +4,8 @@
 # unknown major version, a malformed header line, a header missing a
 # required key, a truncated body (binary and text); the truncated body is
 # accepted with --allow-truncated, keeping the complete frames.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
-fail() { echo "FAIL: $*" >&2; exit 1; }
 [ -x "$BIN/cellify" ] || fail "no $BIN/cellify to read the streams with"
 
 # expect CODE PATTERN FILE [OPTIONS]: cellify OPTIONS FILE exits CODE and, for 2, names PATTERN.

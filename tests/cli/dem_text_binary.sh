@@ -7,12 +7,8 @@
 # f32 agree within half an f32 ulp (<= 2^-24 relative) plus the 9-digit
 # rounding: 1e-7 relative. (tests/unit/test_trajectory.cpp compares the
 # bits exactly.)
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 args=(--no-progress --seed 5 --velocities --equilibrate 1 --duration 0.05)
 "$BIN/dem" "${args[@]}" "$scene" >"$scratch/s.bin" 2>/dev/null

@@ -5,11 +5,8 @@
 # drift_unresolved and too_few_blocks, with nan (never inf) where a value
 # cannot be computed; mismatched grids and wrong roles are refused with exit 2
 # naming the files; --help exits 0, bad options 2.
-set -euo pipefail
-BIN=$1 SRC=$2
+source "$2/tests/support/cli-test.sh" "$@"
 D=$SRC/tests/data
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
 source "$SRC/tests/support/expect.sh"
 # get FILE COLUMN CONDITION: the column of the row(s) where the awk CONDITION
 # (on named columns c["name"]) holds.

@@ -7,25 +7,21 @@
 # (f ELL / 2) / sinh(f ELL / 2T) within 3 of its error bars, at every force.
 # At the largest force that differs from T itself by many error bars, which
 # shows that the test can tell the two apart.
-set -euo pipefail
-BIN=$1 SRC=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli-test.sh" "$@"
 T=2.5 G=10 ELL=1
 gen=("$BIN/gen-walkers" --nx 5 --ny 4 --ell $ELL --walkers 500 --frames 4000 --hop 0.1 --drift-x 0.04
      --temperature $T --mass 1 --gravity $G)
-"${gen[@]}" --seed 1 | "$BIN/cellify" --blocks 32 > "$tmp/base.counts" 2> /dev/null
+"${gen[@]}" --seed 1 | "$BIN/cellify" --blocks 32 > "$scratch/base.counts" 2> /dev/null
 probes=()
 seed=1
 for f in 0.1 0.2 0.4 0.5; do
     seed=$((seed + 1))
     "${gen[@]}" --seed $seed --force "2 2 0 1 $f" --force "5 2 0 1 $f" |
-        "$BIN/cellify" --blocks 32 > "$tmp/probe-$f.counts" 2> /dev/null
-    probes+=("$tmp/probe-$f.counts")
+        "$BIN/cellify" --blocks 32 > "$scratch/probe-$f.counts" 2> /dev/null
+    probes+=("$scratch/probe-$f.counts")
 done
-"$BIN/einstein" --base "$tmp/base.counts" "${probes[@]}" > "$tmp/t.temps"
-[ "$(grep -vc '^#' "$tmp/t.temps")" = 9 ] || fail "expected 8 rows: $(cat "$tmp/t.temps")"
+"$BIN/einstein" --base "$scratch/base.counts" "${probes[@]}" > "$scratch/t.temps"
+[ "$(grep -vc '^#' "$scratch/t.temps")" = 9 ] || fail "expected 8 rows: $(cat "$scratch/t.temps")"
 awk -F'\t' -v T=$T -v ell=$ELL -v g=$G '
     /^#/ {next}
     !n {for (k = 1; k <= NF; k++) c[$k] = k; n = 1; next}
@@ -39,6 +35,6 @@ awk -F'\t' -v T=$T -v ell=$ELL -v g=$G '
         if (z > 3 || z < -3) {print "  more than 3 sigma off"; bad = 1}
         if ($c["f_over_mg"] == 0.5 && (($c["T"] - T) / $c["T_err"]) > -3) {print "  cannot tell T(f) from T"; bad = 1}
     }
-    END {exit bad}' "$tmp/t.temps" > "$tmp/report" || fail "$(cat "$tmp/report")"
-cat "$tmp/report"
+    END {exit bad}' "$scratch/t.temps" > "$scratch/report" || fail "$(cat "$scratch/report")"
+cat "$scratch/report"
 echo "einstein forced: ok"

@@ -13,20 +13,16 @@
 # (b) einstein on all 50 counts files together (their blocks kept separate):
 #     every cell's J, Pperp and e_perp within 3 sigma of the exact values, and
 #     Pxout, Pyout within 3 binomial sigma sqrt(p (1 - p) / occupancy).
-set -euo pipefail
-BIN=$1 SRC=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/cli-test.sh" "$@"
 NX=4 NY=3 ELL=0.5 HOP=0.1 DX=0.04 DY=0.01 REPLICAS=50
 for r in $(seq 1 $REPLICAS); do
     "$BIN/gen-walkers" --nx $NX --ny $NY --ell $ELL --walkers 200 --frames 1500 --hop $HOP \
         --cell-hop "2 2 0.2" --drift-x $DX --drift-y $DY --amplitude 0.8 --omega 2 --seed $r |
-        "$BIN/cellify" --blocks 20 > "$tmp/r$r.counts" 2> /dev/null
-    "$BIN/einstein" "$tmp/r$r.counts" > "$tmp/r$r.flow"
+        "$BIN/cellify" --blocks 20 > "$scratch/r$r.counts" 2> /dev/null
+    "$BIN/einstein" "$scratch/r$r.counts" > "$scratch/r$r.flow"
 done
-"$BIN/einstein" "$tmp"/r*.counts > "$tmp/all.flow"
-grep -q "^# base_blocks $((20 * REPLICAS))\$" "$tmp/all.flow" || fail "the replicas' blocks should add up"
+"$BIN/einstein" "$scratch"/r*.counts > "$scratch/all.flow"
+grep -q "^# base_blocks $((20 * REPLICAS))\$" "$scratch/all.flow" || fail "the replicas' blocks should add up"
 
 # z-values of one flow table: "quantity z" lines; exact values from the model.
 zvalues() {
@@ -52,19 +48,19 @@ zvalues() {
     }' "$1"
 }
 
-for r in $(seq 1 $REPLICAS); do zvalues "$tmp/r$r.flow"; done > "$tmp/z"
-! grep -q '^flag' "$tmp/z" || fail "flagged cells in a replica: $(grep '^flag' "$tmp/z" | head -3)"
+for r in $(seq 1 $REPLICAS); do zvalues "$scratch/r$r.flow"; done > "$scratch/z"
+! grep -q '^flag' "$scratch/z" || fail "flagged cells in a replica: $(grep '^flag' "$scratch/z" | head -3)"
 awk '{n[$1]++; s[$1] += $2; ss[$1] += $2 * $2}
      END {bad = 0
           for (q in n) {m = s[q] / n[q]; sd = sqrt((ss[q] - n[q] * m * m) / (n[q] - 1))
                         printf "%s: %d values, mean %.3f, sd %.3f\n", q, n[q], m, sd
                         if (q != "Pxout" && q != "Pyout" && (sd < 0.8 || sd > 1.25)) bad = 1}
-          exit bad}' "$tmp/z" > "$tmp/spread" || fail "spread of z outside [0.8, 1.25]: $(cat "$tmp/spread")"
-cat "$tmp/spread"
+          exit bad}' "$scratch/z" > "$scratch/spread" || fail "spread of z outside [0.8, 1.25]: $(cat "$scratch/spread")"
+cat "$scratch/spread"
 
-zvalues "$tmp/all.flow" > "$tmp/zall"
-! grep -q '^flag' "$tmp/zall" || fail "flagged cells in the combined flow"
-[ "$(wc -l < "$tmp/zall")" = $((6 * NX * NY)) ] || fail "expected every cell in the combined flow"
-awk '{z = $2 < 0 ? -$2 : $2; if (z > 3) {print "  " $1 " off by " $2 " sigma"; bad = 1}} END {exit bad}' "$tmp/zall" ||
+zvalues "$scratch/all.flow" > "$scratch/zall"
+! grep -q '^flag' "$scratch/zall" || fail "flagged cells in the combined flow"
+[ "$(wc -l < "$scratch/zall")" = $((6 * NX * NY)) ] || fail "expected every cell in the combined flow"
+awk '{z = $2 < 0 ? -$2 : $2; if (z > 3) {print "  " $1 " off by " $2 " sigma"; bad = 1}} END {exit bad}' "$scratch/zall" ||
     fail "combined estimates more than 3 sigma from the exact values"
 echo "einstein walkers: ok"

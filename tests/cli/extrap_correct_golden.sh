@@ -4,11 +4,8 @@
 # tables were computed independently (closed-form fit, finite-difference error
 # propagation) by tests/data/correct-golden.py. Compared line by line, all but
 # the provenance lines, numbers to 1e-8 relative.
-set -euo pipefail
-BIN=$1
+source "$2/tests/support/cli-test.sh" "$@"
 D=$2/tests/data
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 T1=$D/extrap-f0.1.temps T2=$D/extrap-f0.2.temps T4=$D/extrap-f0.4.temps FLOW=$D/correct-flow.tsv
 
 same_table() {  # same_table GOT EXPECTED
@@ -41,33 +38,33 @@ same_table() {  # same_table GOT EXPECTED
 rows() { grep -v '^#' "$@"; }
 
 # extrap on the three files.
-"$BIN/extrap" "$T1" "$T2" "$T4" > "$tmp/out.teff" 2> "$tmp/err"
-same_table "$tmp/out.teff" "$D/extrap-golden.teff"
-grep -q '^extrap: 8 cells: 6 ok, 1 too_few_forces, 1 large_error$' "$tmp/err"
-grep -q "^# command .*extrap" "$tmp/out.teff"
-[ "$(grep -c '^# program einstein' "$tmp/out.teff")" = 1 ]  # the input header once
+"$BIN/extrap" "$T1" "$T2" "$T4" > "$scratch/out.teff" 2> "$scratch/err"
+same_table "$scratch/out.teff" "$D/extrap-golden.teff"
+grep -q '^extrap: 8 cells: 6 ok, 1 too_few_forces, 1 large_error$' "$scratch/err"
+grep -q "^# command .*extrap" "$scratch/out.teff"
+[ "$(grep -c '^# program einstein' "$scratch/out.teff")" = 1 ]  # the input header once
 
 # The same from standard input, and in another order (same rows).
-"$BIN/extrap" - "$T2" "$T4" < "$T1" > "$tmp/stdin.teff" 2> /dev/null
-same_table "$tmp/stdin.teff" "$D/extrap-golden.teff"
-"$BIN/extrap" "$T4" "$T1" "$T2" 2> /dev/null | rows > "$tmp/order.rows"
-rows "$D/extrap-golden.teff" > "$tmp/golden.rows"
-same_table "$tmp/order.rows" "$tmp/golden.rows"
+"$BIN/extrap" - "$T2" "$T4" < "$T1" > "$scratch/stdin.teff" 2> /dev/null
+same_table "$scratch/stdin.teff" "$D/extrap-golden.teff"
+"$BIN/extrap" "$T4" "$T1" "$T2" 2> /dev/null | rows > "$scratch/order.rows"
+rows "$D/extrap-golden.teff" > "$scratch/golden.rows"
+same_table "$scratch/order.rows" "$scratch/golden.rows"
 
 # --drop-flagged: exactly the golden rows whose flag is ok.
-"$BIN/extrap" --drop-flagged "$T1" "$T2" "$T4" > "$tmp/drop.teff" 2> /dev/null
-grep -q '^# extrap.drop_flagged 1$' "$tmp/drop.teff"
-rows "$tmp/drop.teff" > "$tmp/drop.rows"
-awk -F'\t' 'NR == 1 || $9 == "ok"' "$tmp/golden.rows" > "$tmp/golden-ok.rows"
-same_table "$tmp/drop.rows" "$tmp/golden-ok.rows"
-[ "$(wc -l < "$tmp/drop.rows")" = 7 ]
+"$BIN/extrap" --drop-flagged "$T1" "$T2" "$T4" > "$scratch/drop.teff" 2> /dev/null
+grep -q '^# extrap.drop_flagged 1$' "$scratch/drop.teff"
+rows "$scratch/drop.teff" > "$scratch/drop.rows"
+awk -F'\t' 'NR == 1 || $9 == "ok"' "$scratch/golden.rows" > "$scratch/golden-ok.rows"
+same_table "$scratch/drop.rows" "$scratch/golden-ok.rows"
+[ "$(wc -l < "$scratch/drop.rows")" = 7 ]
 
 # correct on the golden teff table, and on extrap's output through a pipe.
-"$BIN/correct" --flow "$FLOW" "$D/extrap-golden.teff" > "$tmp/out.t0" 2> "$tmp/err"
-same_table "$tmp/out.t0" "$D/correct-golden.t0"
-grep -q '^correct: 8 cells: .*3 cells used; T0 = ' "$tmp/err"
-"$BIN/extrap" "$T1" "$T2" "$T4" 2> /dev/null | "$BIN/correct" --flow "$FLOW" - > "$tmp/pipe.t0" 2> /dev/null
-same_table "$tmp/pipe.t0" "$D/correct-golden.t0"
+"$BIN/correct" --flow "$FLOW" "$D/extrap-golden.teff" > "$scratch/out.t0" 2> "$scratch/err"
+same_table "$scratch/out.t0" "$D/correct-golden.t0"
+grep -q '^correct: 8 cells: .*3 cells used; T0 = ' "$scratch/err"
+"$BIN/extrap" "$T1" "$T2" "$T4" 2> /dev/null | "$BIN/correct" --flow "$FLOW" - > "$scratch/pipe.t0" 2> /dev/null
+same_table "$scratch/pipe.t0" "$D/correct-golden.t0"
 # Never inf.
-! grep -qi 'inf' <(rows "$tmp/out.t0")
+! grep -qi 'inf' <(rows "$scratch/out.t0")
 echo "extrap/correct golden outputs match"

@@ -9,15 +9,10 @@
 #     CV(T0) is below CV(Teff) by 3.7 sigma, one cell with finite Teff and T0;
 #     without a snapshot, figures.sh makes the other four figures only;
 # (3) refusals: a missing table, a wrong number of arguments.
-set -euo pipefail
-BIN=$1
-SRC=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 S=$SRC/pipelines/scenes/segregated.ini
 FIGS="flow tf teff t0"
 
-fail() { echo "FAIL: $*" >&2; exit 1; }
 is_png() {  # the 8-byte PNG signature
     [[ -s $1 ]] || fail "$1: missing or empty"
     [[ $(head -c 8 "$1" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$1: not a PNG"
@@ -25,7 +20,7 @@ is_png() {  # the 8-byte PNG signature
 has() { grep -qF -- "$2" "$1" || fail "$1: no line with '$2'"; }
 
 # (1) the tiny campaign: short runs, short equilibration
-O=$tmp/out
+O=$scratch/out
 mkdir -p "$O/logs"
 run="--no-progress --duration 20 --equilibrate 5"
 "$BIN/dem" $run "$S" 2> "$O/logs/base-r1.log" | "$BIN/cellify" 2>> "$O/logs/base-r1.log" > "$O/base-r1.counts"
@@ -41,7 +36,7 @@ done
 "$BIN/correct" --flow "$O/flow.tsv" "$O/teff.tsv" > "$O/t0.tsv" 2> /dev/null
 "$BIN/dem" --no-progress --format text --duration 0.1 --equilibrate 5 "$S" > "$O/snapshot.traj" 2> "$O/logs/snapshot-r1.log"
 
-bash "$SRC/pipelines/figures.sh" "$O" 2> "$tmp/fig.err" || { rc=$?; cat "$tmp/fig.err" >&2; fail "figures.sh exit $rc"; }
+bash "$SRC/pipelines/figures.sh" "$O" 2> "$scratch/fig.err" || { rc=$?; cat "$scratch/fig.err" >&2; fail "figures.sh exit $rc"; }
 for f in $FIGS snapshot; do is_png "$O/fig/$f.png"; done
 [[ -z $(find "$O/fig" -name '*.tmp') ]] || fail "figures.sh left a temporary file"
 bash "$SRC/pipelines/report.sh" "$O" "$S" > "$O/report.md"
@@ -69,7 +64,7 @@ has "$R" "0 of the 56 cells of the region are used; 56 are left out"
 has "$R" "**Uniformity:** the coefficients of variation cannot be computed (\`too_few_cells\`, 0 cells used)"
 
 # (2) hand-set values: a copy without the snapshot
-H=$tmp/hand
+H=$scratch/hand
 mkdir -p "$H"
 cp -r "$O/logs" "$O/temps.tsv" "$H/"
 # flow: Jy = +0.02 in the region's centre column i = 6, -0.01 in its edge
@@ -107,17 +102,17 @@ has "$R" "1 of the 56 cells of the region are used; 55 are left out"
 # (3) refusals, exit 2 with a message naming the file
 rm "$H/t0.tsv"
 set +e
-bash "$SRC/pipelines/report.sh" "$H" "$S" > /dev/null 2> "$tmp/err"; rc=$?
+bash "$SRC/pipelines/report.sh" "$H" "$S" > /dev/null 2> "$scratch/err"; rc=$?
 set -e
 [[ $rc == 2 ]] || fail "report.sh without t0.tsv: exit $rc, expected 2"
-grep -q "^report.sh: error: $H/t0.tsv: missing" "$tmp/err" || fail "report.sh message: $(cat "$tmp/err")"
+grep -q "^report.sh: error: $H/t0.tsv: missing" "$scratch/err" || fail "report.sh message: $(cat "$scratch/err")"
 set +e
-bash "$SRC/pipelines/figures.sh" "$H" > /dev/null 2> "$tmp/err"; rc=$?
+bash "$SRC/pipelines/figures.sh" "$H" > /dev/null 2> "$scratch/err"; rc=$?
 set -e
 [[ $rc == 2 ]] || fail "figures.sh without t0.tsv: exit $rc, expected 2"
-grep -q "^figures.sh: error: $H/t0.tsv: missing" "$tmp/err" || fail "figures.sh message: $(cat "$tmp/err")"
+grep -q "^figures.sh: error: $H/t0.tsv: missing" "$scratch/err" || fail "figures.sh message: $(cat "$scratch/err")"
 set +e
-bash "$SRC/pipelines/report.sh" "$O" > /dev/null 2> "$tmp/err"; rc=$?
+bash "$SRC/pipelines/report.sh" "$O" > /dev/null 2> "$scratch/err"; rc=$?
 set -e
-[[ $rc == 2 ]] && grep -q "^report.sh: error: usage" "$tmp/err" || fail "report.sh with one argument: exit $rc, $(cat "$tmp/err")"
+[[ $rc == 2 ]] && grep -q "^report.sh: error: usage" "$scratch/err" || fail "report.sh with one argument: exit $rc, $(cat "$scratch/err")"
 echo "figures_report: ok"

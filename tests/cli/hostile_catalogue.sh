@@ -16,11 +16,8 @@
 # role's commands, and every command for a role of fewer than n entries; so
 # every entry and every command of a role still runs sanitized (251 runs,
 # about half). VT_HOSTILE_ALL=1 runs them all there too.
-set -euo pipefail
-BIN=$1 SRC=$2
+source "$2/tests/support/cli-test.sh" "$@"
 hostile=$SRC/tests/hostile data=$SRC/tests/data
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
 bash "$hostile/generate.sh" "$scratch/gen"
 limit_kib= rotate=
 if grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null; then

@@ -3,9 +3,7 @@
 # dem -> cellify -> einstein -> probe (two forces) -> cellify -> einstein ->
 # extrap -> correct, checking the magic line, the SPEC's columns and the
 # flag words of every table, and that nothing is inf.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
 run=(--no-progress --set friction.mu=0 --equilibrate 10 --duration 150)
 

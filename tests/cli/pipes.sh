@@ -6,12 +6,8 @@
 # 2. a broken upstream (dem killed, a stream cut short) makes the downstream
 #    fail with exit 2 and a message naming the stream and what is missing,
 #    and the whole pipeline fails under pipefail.
-set -euo pipefail
-BIN=$1 SRC=$2
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # Inputs whose outputs are far larger than a pipe's buffer (64 KiB), so that
 # the writer is still writing when head leaves: a 100 x 100 grid of 0.2.

@@ -3,9 +3,7 @@
 # along e is positive and grows with f, while a cell far away keeps its
 # baseline flow within the errors. Frictionless uniform scene (faster),
 # fixed seeds; margins of >= 3 sigma on effects of ~5-10 sigma.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
 common=(--no-progress --set friction.mu=0 --equilibrate 20 --duration 800)
 

@@ -1,8 +1,6 @@
 #!/usr/bin/env bash
 # probe refuses, with exit 2 and a message, every bad choice of forced cells.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 scene=$SRC/pipelines/scenes/uniform.ini
 
 # A flow table by hand: cell (5,5) has a direction, (6,9) is flagged.

@@ -4,9 +4,7 @@
 #   (ran / refused / aborted), with no inf anywhere;
 # - walkers of known T through cellify, einstein and extrap give pulls
 #   (Teff - T)/error whose mean is 0 within 3 standard errors and none beyond 4.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 cd "$SRC"
 
 pipelines/stability.sh "$BIN" "$scratch" 2 2> "$scratch/stability.err" ||

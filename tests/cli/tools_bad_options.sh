@@ -4,10 +4,7 @@
 # quotes it, also when the option holds Boost's placeholders (%option%,
 # %canonical_option%), on which Boost's own message never ends; and a value
 # holding one (dem --duration=%value%). Each run is given 10 s.
-set -euo pipefail
-BIN=$1 SRC=$2
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$2/tests/support/cli-test.sh" "$@"
 source "$SRC/tests/support/expect.sh"
 
 # refused_alone TOOL PATTERN ARGS...: refused (expect.sh: exit 2 within 10 s,

@@ -1,9 +1,6 @@
-# Sourced by the CLI tests: run a command and check how it ended. The test
-# sets `scratch`, a directory, where the command's stdout and stderr go
-# (scratch/out, scratch/err); patterns are grep's basic regular expressions.
-
-# fail MESSAGE: the test fails, saying why.
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# Sourced by the CLI tests after cli-test.sh (scratch, fail): run a command
+# and check how it ended. The command's stdout and stderr go to scratch/out
+# and scratch/err; patterns are grep's basic regular expressions.
 
 # expect CODE PATTERN CMD...: CMD exits with CODE and its stderr matches PATTERN.
 expect() {

@@ -214,14 +214,21 @@ double S_of(FlowVector c, const std::array<FlowVector, 8>& nb) {
     return vt::neighbour_sum(c, -c.Jy / n, c.Jx / n, nb).S;
 }
 
+// The generic field's centre cell, corrected with Teff = 2.0 +- 0.15: the
+// case both error checks below perturb.
+struct GenericCase {
+    Field field = generic_field();
+    FlowVector centre = field.J.at({2, 2});
+    std::array<FlowVector, 8> nb = neighbours(field, 2, 2);
+    double Teff = 2.0, Teff_err = 0.15;
+    vt::T0Row r = correct(field, teff(2, 2, Teff, Teff_err));
+};
+
 }  // namespace
 
 TEST_CASE("correct: the linearised error of S and T0 matches finite differences") {
-    const Field field = generic_field();
-    const FlowVector centre = field.J.at({2, 2});
-    const auto nb = neighbours(field, 2, 2);
-    const double Teff = 2.0, Teff_err = 0.15;
-    auto r = correct(field, teff(2, 2, Teff, Teff_err));
+    const GenericCase generic;
+    const auto& [field, centre, nb, Teff, Teff_err, r] = generic;
     REQUIRE(r.flag == "ok");
     REQUIRE(r.S_err > 0);
 
@@ -252,11 +259,8 @@ TEST_CASE("correct: the linearised error of S and T0 matches finite differences"
 }
 
 TEST_CASE("correct: the error of T0 matches a fixed-seed Monte Carlo for small errors") {
-    const Field field = generic_field();
-    const FlowVector centre = field.J.at({2, 2});
-    const auto nb = neighbours(field, 2, 2);
-    const double Teff = 2.0, Teff_err = 0.15;
-    auto r = correct(field, teff(2, 2, Teff, Teff_err));
+    const GenericCase generic;
+    const auto& [field, centre, nb, Teff, Teff_err, r] = generic;
     REQUIRE(r.flag == "ok");
 
     std::mt19937_64 rng(12345);

@@ -1,0 +1,11 @@
+# Sourced first by the CLI tests (tests/cli/*.sh) with their arguments, as
+# `source "$2/tests/support/cli-test.sh" "$@"`: CTest runs each as
+# `bash TEST BIN SRC` (the binaries' folder, the source tree). Sets strict
+# mode, BIN and SRC, a scratch directory removed on exit, and fail.
+set -euo pipefail
+BIN=$1 SRC=$2
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+# fail MESSAGE: the test fails, saying why.
+fail() { echo "FAIL: $*" >&2; exit 1; }
