@@ -112,6 +112,8 @@ min() { tr ' ' '\n' | awk 'NF && (m == "" || $1 < m) { m = $1 } END { print m }'
 max() { tr ' ' '\n' | awk 'NF && (m == "" || $1 > m) { m = $1 } END { print m }'; }
 sum() { tr ' ' '\n' | awk 'NF { s += $1 } END { print s }'; }
 mean() { tr ' ' '\n' | awk 'NF { s += $1; n++ } END { print s / n }'; }
+# span FROM FILE...: seconds from FROM's last modification to the latest of the FILEs'.
+span() { stat -c %.3Y "$@" | awk 'NR == 1 { a = $1; next } $1 > b { b = $1 } END { print b - a }'; }
 
 # failed WHAT LOG: the end of LOG and a message; fatal.
 failed() {
@@ -315,6 +317,15 @@ fig_campaign() {
     record "campaign-$preset-j2" "$t2" s -
     record "campaign-$preset-j1" "$t1" s -
     record campaign-j1/j2 "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a / b }')" speed-up ">= 1.8"
+    # The two phases of runs apart: the baseline's runs (as many as
+    # replicas, side by side from the plan on: the phase waits for the
+    # slower CPU) and the probe runs (many: make keeps both CPUs busy).
+    local phase from runs
+    for phase in base:plan.mk probes:flow.tsv; do
+        from=${phase#*:} phase=${phase%%:*} runs=${phase%s}
+        record "campaign-$phase-j1/j2" "$(awk -v a="$(span "$out/campaign-j1/$from" "$out/campaign-j1/$runs"/*.counts)" \
+            -v b="$(span "$out/campaign-j2/$from" "$out/campaign-j2/$runs"/*.counts)" 'BEGIN { print a / b }')" speed-up -
+    done
 }
 
 # The LAMMPS peer against dem on the same physics: both start from dem's
