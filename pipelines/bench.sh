@@ -283,8 +283,12 @@ fig_memory() {
 # one runs dem ~20 % slower than the other), and that bounds the campaign's
 # speed-up: -j1 at best runs on the fastest CPU, -j2 on all, so no -j1/-jN
 # can exceed the sum of the rates over the fastest (the ceiling, info).
+# Then the same run on every CPU at once, one each: CPUs that share a core,
+# or the host's caches, slow each other down, which their rates alone do
+# not show; the sum of those rates over the fastest alone is the ceiling
+# that runs side by side have (the best of the passes, info).
 fig_cores() {
-    local c r best rates="" total fastest
+    local c r best rates="" total fastest together totals=""
     for c in $cpus; do
         best=""
         for ((r = 1; r <= repeat; r++)); do
@@ -298,6 +302,21 @@ fig_cores() {
     total=$(sum <<< "$rates")
     record cores-slowest/fastest "$(awk -v a="$(min <<< "$rates")" -v b="$fastest" 'BEGIN { print a / b }')" ratio -
     record "cores-ceiling-j1/j$(wc -w <<< "$cpus")" "$(awk -v a="$total" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
+    for ((r = 1; r <= repeat; r++)); do
+        rm -f "$out"/logs/cores-together-*.s
+        for c in $cpus; do
+            (seconds dem_alone "$c" "$out/logs/cores-together-$c.log" && echo "$elapsed" > "$out/logs/cores-together-$c.s") &
+        done
+        wait
+        together=""
+        for c in $cpus; do
+            [[ -s $out/logs/cores-together-$c.s ]] || failed "cores: dem on CPU $c beside the others" "$out/logs/cores-together-$c.log"
+            together="$together $(awk -v s="$pipe_steps" -v t="$(cat "$out/logs/cores-together-$c.s")" 'BEGIN { print s / t }')"
+        done
+        totals="$totals $(sum <<< "$together")"
+    done
+    record "cores-together-ceiling-j1/j$(wc -w <<< "$cpus")" \
+        "$(awk -v a="$(max <<< "$totals")" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
 }
 
 # The quick uniform campaign from scratch with JOBS=2 and JOBS=1, each in a
