@@ -112,6 +112,7 @@ min() { tr ' ' '\n' | awk 'NF && (m == "" || $1 < m) { m = $1 } END { print m }'
 max() { tr ' ' '\n' | awk 'NF && (m == "" || $1 > m) { m = $1 } END { print m }'; }
 sum() { tr ' ' '\n' | awk 'NF { s += $1 } END { print s }'; }
 mean() { tr ' ' '\n' | awk 'NF { s += $1; n++ } END { print s / n }'; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { print a / b }'; }  # ratio A B: A / B
 # span FROM FILE...: seconds from FROM's last modification to the latest of the FILEs'.
 span() { stat -c %.3Y "$@" | awk 'NR == 1 { a = $1; next } $1 > b { b = $1 } END { print b - a }'; }
 
@@ -204,7 +205,7 @@ dem_alone() {
 # runs side by side on two equal CPUs: with -j1 all of it but dem's system
 # time runs on the idle CPU, with -j2 it takes time from the other run.
 fig_pipe() {
-    local d r alone="" piped="" du ds cu cs beyond="" ceiling=""
+    local d r alone="" piped="" du ds cu cs b c beyond="" ceiling=""
     [[ -x /usr/bin/time ]] || die "/usr/bin/time: missing (Debian package time; scripts/install-deps installs it)"
     d=$(duration_of "$pipe_steps")
     dem_cellify() {
@@ -220,8 +221,9 @@ fig_pipe() {
         piped="$piped $elapsed"
         read -r du ds < <(tail -n 1 "$out/logs/pipe-dem.cpu")
         read -r cu cs < <(tail -n 1 "$out/logs/pipe-cellify.cpu")
-        beyond="$beyond $(awk -v du="$du" -v ds="$ds" -v cu="$cu" -v cs="$cs" 'BEGIN { print 100 * (ds + cu + cs) / du }')"
-        ceiling="$ceiling $(awk -v du="$du" -v ds="$ds" -v cu="$cu" -v cs="$cs" 'BEGIN { print (du + ds) / ((du + ds + cu + cs) / 2) }')"
+        read -r b c < <(awk -v du="$du" -v ds="$ds" -v cu="$cu" -v cs="$cs" \
+            'BEGIN { print 100 * (ds + cu + cs) / du, (du + ds) / ((du + ds + cu + cs) / 2) }')
+        beyond="$beyond $b" ceiling="$ceiling $c"
     done
     alone=$(min <<< "$alone") piped=$(min <<< "$piped")
     record pipe-dem-alone "$alone" s -
@@ -260,7 +262,7 @@ fig_scaling() {
         last=$ns
     done
     # Flat: O(N) within +-25 % from the smallest to the largest bed.
-    record "scaling-${sizes[-1]}/${sizes[0]}" "$(awk -v a="$last" -v b="$first" 'BEGIN { print a / b }')" ratio "0.75 .. 1.25"
+    record "scaling-${sizes[-1]}/${sizes[0]}" "$(ratio "$last" "$first")" ratio "0.75 .. 1.25"
 }
 
 # Max RSS of dem (the scene as the campaign runs it) for a short and a long
@@ -274,7 +276,7 @@ fig_memory() {
         rss+=("$(tail -n 1 "$out/logs/memory-$s.rss")")
         record "memory-rss-$s-steps" "${rss[-1]}" kB -
     done
-    record memory-long/short "$(awk -v a="${rss[1]}" -v b="${rss[0]}" 'BEGIN { print a / b }')" ratio "<= 1.05"
+    record memory-long/short "$(ratio "${rss[1]}" "${rss[0]}")" ratio "<= 1.05"
 }
 
 # The same dem run (the scene as the campaign runs it, pipe_steps steps)
@@ -295,13 +297,13 @@ fig_cores() {
             seconds dem_alone "$c" "$out/logs/cores-$c.log"
             best="$best $elapsed"
         done
-        rates="$rates $(awk -v s="$pipe_steps" -v t="$(min <<< "$best")" 'BEGIN { print s / t }')"
+        rates="$rates $(ratio "$pipe_steps" "$(min <<< "$best")")"
         record "cores-cpu$c" "${rates##* }" steps/s -
     done
     fastest=$(max <<< "$rates")
     total=$(sum <<< "$rates")
-    record cores-slowest/fastest "$(awk -v a="$(min <<< "$rates")" -v b="$fastest" 'BEGIN { print a / b }')" ratio -
-    record "cores-ceiling-j1/j$(wc -w <<< "$cpus")" "$(awk -v a="$total" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
+    record cores-slowest/fastest "$(ratio "$(min <<< "$rates")" "$fastest")" ratio -
+    record "cores-ceiling-j1/j$(wc -w <<< "$cpus")" "$(ratio "$total" "$fastest")" speed-up -
     for ((r = 1; r <= repeat; r++)); do
         rm -f "$out"/logs/cores-together-*.s
         for c in $cpus; do
@@ -311,12 +313,12 @@ fig_cores() {
         together=""
         for c in $cpus; do
             [[ -s $out/logs/cores-together-$c.s ]] || failed "cores: dem on CPU $c beside the others" "$out/logs/cores-together-$c.log"
-            together="$together $(awk -v s="$pipe_steps" -v t="$(cat "$out/logs/cores-together-$c.s")" 'BEGIN { print s / t }')"
+            together="$together $(ratio "$pipe_steps" "$(cat "$out/logs/cores-together-$c.s")")"
         done
         totals="$totals $(sum <<< "$together")"
     done
     record "cores-together-ceiling-j1/j$(wc -w <<< "$cpus")" \
-        "$(awk -v a="$(max <<< "$totals")" -v b="$fastest" 'BEGIN { print a / b }')" speed-up -
+        "$(ratio "$(max <<< "$totals")" "$fastest")" speed-up -
 }
 
 # The quick uniform campaign from scratch with JOBS=2 and JOBS=1, each in a
@@ -335,15 +337,15 @@ fig_campaign() {
     done
     record "campaign-$preset-j2" "$t2" s -
     record "campaign-$preset-j1" "$t1" s -
-    record campaign-j1/j2 "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a / b }')" speed-up ">= 1.8"
+    record campaign-j1/j2 "$(ratio "$t1" "$t2")" speed-up ">= 1.8"
     # The two phases of runs apart: the baseline's runs (as many as
     # replicas, side by side from the plan on: the phase waits for the
     # slower CPU) and the probe runs (many: make keeps both CPUs busy).
     local phase from runs
     for phase in base:plan.mk probes:flow.tsv; do
         from=${phase#*:} phase=${phase%%:*} runs=${phase%s}
-        record "campaign-$phase-j1/j2" "$(awk -v a="$(span "$out/campaign-j1/$from" "$out/campaign-j1/$runs"/*.counts)" \
-            -v b="$(span "$out/campaign-j2/$from" "$out/campaign-j2/$runs"/*.counts)" 'BEGIN { print a / b }')" speed-up -
+        record "campaign-$phase-j1/j2" "$(ratio "$(span "$out/campaign-j1/$from" "$out/campaign-j1/$runs"/*.counts)" \
+            "$(span "$out/campaign-j2/$from" "$out/campaign-j2/$runs"/*.counts)")" speed-up -
     done
 }
 
