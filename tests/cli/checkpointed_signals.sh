@@ -9,7 +9,6 @@
 # cellify had. Without signals its status is the pipeline's under pipefail.
 # CHECKPOINTED (default SRC/pipelines/checkpointed.sh) tries another runner.
 source "$2/tests/support/cli-test.sh" "$@"
-source "$SRC/tests/support/expect.sh"
 run=${CHECKPOINTED:-$SRC/pipelines/checkpointed.sh}
 
 # The producer streams lines until SIGTERM, then exits 3 (dem, stopped).
