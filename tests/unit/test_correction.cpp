@@ -237,9 +237,9 @@ TEST_CASE("correct: the linearised error of S and T0 matches finite differences"
     double var_S = 0;
     for (int which = -1; which < 8; ++which)
         for (int comp = 0; comp < 2; ++comp) {
-            auto shifted = [&](double d) {
-                FlowVector c = centre;
-                auto n = nb;
+            auto shifted = [&](double d) {  // C++17 lambdas cannot capture structured bindings
+                FlowVector c = generic.centre;
+                auto n = generic.nb;
                 FlowVector& v = which < 0 ? c : n[which];
                 (comp == 0 ? v.Jx : v.Jy) += d;
                 return S_of(c, n);
