@@ -533,6 +533,11 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     const double* __restrict x = s_.x.data();
     const double* __restrict y = s_.y.data();
 
+    // Locals, which the compiler keeps in registers: through the reference
+    // and the view it reloaded them at every pair and contact, since the
+    // stores might alias them.
+    const S view = sp;
+
     // `!(d2 >= reach^2)` so that a NaN distance counts as touching and
     // reaches the checks, as a NaN position must.
     double* __restrict d2s = batched ? nullptr : contact_d2_.data();
@@ -540,7 +545,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     for (std::size_t p = 0; p < pairs; ++p) {
         const std::uint32_t i = first[p], j = second[p];
         const double dx = x[j] - x[i], dy = y[j] - y[i], d2 = dx * dx + dy * dy;
-        const double reach = sp.reach(i, j);
+        const double reach = view.reach(i, j);
         const bool touches = !(d2 >= reach * reach);
         touching[m] = static_cast<std::uint32_t>(p);
         if constexpr (!batched) d2s[m] = d2;
@@ -556,10 +561,6 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     const double* __restrict wp = Friction ? wp_.data() : nullptr;
     const CoulombLaw ratios{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // scaled per law
     const double xi_dt = xi_dt_;
-    // Locals, which the compiler keeps in registers: through the reference
-    // and the view it reloaded them at every contact, since the force
-    // arrays might alias them.
-    const S view = sp;
     double largest = worst;
     auto gather = [&](std::size_t q) {
         const std::uint32_t p = touching[q], i = first[p], j = second[p];
@@ -649,16 +650,17 @@ void Engine::compute_forces(const S& sp) {
     // message (n + 0..3: left, right, bottom, lid).
     const double yb = bottom(), vb = bottom_velocity();
     const double side_v = scene_.side_walls_move ? vb : 0;
-    const double width = scene_.width, lid = scene_.lid;
-    auto wall = [&](std::uint32_t k, double delta, double nx, double ny, double wvy, std::vector<double>& xis,
+    const double width = scene_.width, lid = scene_.lid, wall_limit = scene_.max_wall_overlap;
+    const S view = sp;  // a local, as in pair_forces
+    auto wall = [&](std::uint32_t k, double delta, double nx, double ny, double wvy, double* __restrict xis,
                     std::size_t id) {
         if (!(delta > 0)) {
             if constexpr (Friction) xis[k] = 0;  // not touching: the spring is released
             return;
         }
-        if (delta >= scene_.max_wall_overlap * sp.diameter(k)) report_overlap(k, id, delta);
-        const double r = sp.radius(k);
-        const NormalLaw law = sp.wall(k);
+        if (delta >= wall_limit * view.diameter(k)) report_overlap(k, id, delta);
+        const double r = view.radius(k);
+        const NormalLaw law = view.wall(k);
         double cfx, cfy, ft;
         if constexpr (Friction) {
             const CoulombLaw cl{coulomb_pair.kt * law.k, coulomb_pair.etat * law.eta, coulomb_pair.mu};
@@ -673,10 +675,13 @@ void Engine::compute_forces(const S& sp) {
         fy[k] -= cfy;
         worst = delta > worst ? delta : worst;
     };
-    for (std::uint32_t k : near_wall_[0]) wall(k, sp.radius(k) - x[k], -1, 0, side_v, s_.xi_left, n);
-    for (std::uint32_t k : near_wall_[1]) wall(k, x[k] + sp.radius(k) - width, 1, 0, side_v, s_.xi_right, n + 1);
-    for (std::uint32_t k : near_wall_[2]) wall(k, sp.radius(k) - (y[k] - yb), 0, -1, vb, s_.xi_bottom, n + 2);
-    for (std::uint32_t k : near_wall_[3]) wall(k, y[k] + sp.radius(k) - (yb + lid), 0, 1, vb, s_.xi_lid, n + 3);
+    for (std::uint32_t k : near_wall_[0]) wall(k, view.radius(k) - x[k], -1, 0, side_v, s_.xi_left.data(), n);
+    for (std::uint32_t k : near_wall_[1])
+        wall(k, x[k] + view.radius(k) - width, 1, 0, side_v, s_.xi_right.data(), n + 1);
+    for (std::uint32_t k : near_wall_[2])
+        wall(k, view.radius(k) - (y[k] - yb), 0, -1, vb, s_.xi_bottom.data(), n + 2);
+    for (std::uint32_t k : near_wall_[3])
+        wall(k, y[k] + view.radius(k) - (yb + lid), 0, 1, vb, s_.xi_lid.data(), n + 3);
 
     if constexpr (Forcing) add_cell_forces(n, x, y, yb, scene_.grid, cell_force_.data(), cell_entry_.data(), fx, fy);
     to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);

@@ -119,7 +119,7 @@ private:
     std::size_t build_lists();
     void move_bottom() const;
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
-    void report_overlap(std::size_t i, std::size_t j, double delta) const;
+    [[noreturn]] void report_overlap(std::size_t i, std::size_t j, double delta) const;
 
     Scene scene_;
     std::size_t n_;

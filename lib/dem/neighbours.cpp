@@ -12,6 +12,7 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     width_ = width;
     columns_ = std::max(1, static_cast<int>(std::floor(width / (cutoff + 2 * max_skin))));
     history_ = history;
+    wide_window_ = wide_sweep_window();
     builds_ = 0;
     x0_.assign(n, 0);
     y0_.assign(n, 0);
@@ -26,10 +27,11 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     // generous skin so that the step loop does not allocate.
     // The sorted positions, each column followed by a sentinel (y = +inf)
     // that ends every sweep of it without a bounds check.
-    xs_.assign(n + columns_, 0);
-    ys_.assign(n + columns_, 0);
-    hs_.assign(n + columns_, 0);
-    ids_.assign(n + columns_, 0);
+    // And 8 entries more, which the wide window may read (sweep.hpp).
+    xs_.assign(n + columns_ + 8, 0);
+    ys_.assign(n + columns_ + 8, 0);
+    hs_.assign(n + columns_ + 8, 0);
+    ids_.assign(n + columns_ + 8, 0);
     for (auto* v : {&first_, &second_, &sorted_first_, &sorted_second_}) {
         v->clear();
         v->reserve(12 * n);
@@ -101,14 +103,13 @@ void Neighbours::sort_into_columns(const double* x, const double* y) {
     for (int c = 0; c < columns_; ++c) column_start_[c + 1] += column_start_[c];
 }
 
-void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same,
-                           double widest) {
+template <class Window>
+void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same, double widest,
+                           Window window) {
     // Locals, not members: the stores of the pairs might alias the members,
     // and through `this` every candidate reloaded every array's address.
-    const double* __restrict xs = xs_.data();
-    const double* __restrict ys = ys_.data();
-    const double* __restrict hs = hs_.data();
-    const std::uint32_t* __restrict ids = ids_.data();
+    const SweepColumns c{xs_.data(), ys_.data(), hs_.data(), ids_.data()};
+    const double* __restrict ys = c.ys;
     // A pair is listed when closer than the sum of its half reaches; the
     // window above a disk reaches its own half reach plus the widest. Below
     // it, in the right column, the start of the window only moves up as the
@@ -116,27 +117,18 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
     // pair's reach.
     std::size_t lo = b0, m = swept_;
     for (std::size_t a = a0; a < a1; ++a) {
-        const std::uint32_t i = ids[a];
-        const double xi = xs[a], yi = ys[a], hi = hs[a], yhi = yi + hi + widest;
+        const double yi = ys[a], hi = c.hs[a];
         if (!same)
             while (ys[lo] < yi - 2 * widest) ++lo;  // the sentinel stops it
-        std::size_t b = same ? a + 1 : lo;
-        if (swept_first_.size() < m + (b1 - b)) {  // room for every candidate, so that the loop need not check
-            swept_first_.resize(2 * (m + (b1 - b)));
-            swept_second_.resize(2 * (m + (b1 - b)));
+        const std::size_t b = same ? a + 1 : lo;
+        // Room for every candidate and a block (sweep.hpp), so that the
+        // window need not check. The pair goes in as found; sort_pairs
+        // orders its two disks, for the candidates kept only.
+        if (swept_first_.size() < m + (b1 - b) + 8) {
+            swept_first_.resize(2 * (m + (b1 - b) + 8));
+            swept_second_.resize(2 * (m + (b1 - b) + 8));
         }
-        std::uint32_t* __restrict sf = swept_first_.data();
-        std::uint32_t* __restrict ss = swept_second_.data();
-        // Every candidate is written and kept by advancing m: whether a
-        // candidate is in reach is a coin toss the branch predictor loses.
-        // The pair goes in as found; sort_pairs orders its two disks, for
-        // the candidates kept only.
-        for (; ys[b] < yhi; ++b) {
-            const double dx = xs[b] - xi, dy = ys[b] - yi, reach = hi + hs[b];
-            sf[m] = i;
-            ss[m] = ids[b];
-            m += dx * dx + dy * dy < reach * reach;
-        }
+        m = window(c, b, c.xs[a], yi, hi, yi + hi + widest, c.ids[a], swept_first_.data(), swept_second_.data(), m);
     }
     swept_ = m;
 }
@@ -229,12 +221,19 @@ std::size_t Neighbours::build(const double* x, const double* y, const double* sk
         }
         ys_[column_start_[c + 1] + c] = INFINITY;
     }
-    auto slot = [&](int c) { return column_start_[c] + c; };
-    for (int c = 0; c < columns_; ++c) {
-        const std::size_t end = column_start_[c + 1] + c;
-        add_pairs(slot(c), end, slot(c), end, true, widest);
-        if (c + 1 < columns_) add_pairs(slot(c), end, slot(c + 1), column_start_[c + 2] + c + 1, false, widest);
-    }
+    auto sweep = [&](auto window) {
+        auto slot = [&](int c) { return column_start_[c] + c; };
+        for (int c = 0; c < columns_; ++c) {
+            const std::size_t end = column_start_[c + 1] + c;
+            add_pairs(slot(c), end, slot(c), end, true, widest, window);
+            if (c + 1 < columns_)
+                add_pairs(slot(c), end, slot(c + 1), column_start_[c + 2] + c + 1, false, widest, window);
+        }
+    };
+    // One at a time through a lambda, which is inlined (through a pointer,
+    // as the wide window is, it would be a call per disk).
+    if (wide_window_) sweep(wide_window_);
+    else sweep([](const auto&... args) { return sweep_window(args...); });
     sort_pairs();
     if (history_) carry_history();
     std::copy(x, x + n_, x0_.begin());

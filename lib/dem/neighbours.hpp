@@ -4,9 +4,10 @@
 // the last build. The build sorts disks into columns of width >= cutoff +
 // 2 max_skin and by height within a column (an insertion sort on the
 // previous order, nearly sorted, so O(N)), sweeps each column against itself
-// and its right neighbour, then orders the pairs by (first, second) with a
-// counting sort: O(N) per build, no allocation once the buffers have grown
-// to the bed's size.
+// and its right neighbour (one disk's window at a time, sweep.hpp: eight
+// candidates at a time where the CPU has AVX-512), then orders the pairs by
+// (first, second) with a counting sort: O(N) per build, no allocation once
+// the buffers have grown to the bed's size.
 //
 // The list is rebuilt when some disk k has moved more than its skin s_k
 // since the last build. A pair left out was at least cutoff + s_i + s_j
@@ -28,6 +29,8 @@
 // over to the same pair in the rebuilt list.
 #include <cstdint>
 #include <vector>
+
+#include "dem/sweep.hpp"
 
 namespace vt {
 
@@ -68,6 +71,14 @@ public:
     double* xi() { return xi_.data(); }
     const double* xi() const { return xi_.data(); }
 
+    // Whether the sweep runs eight candidates at a time (sweep.hpp): where
+    // the CPU has AVX-512, unless turned off (tests: both give the same
+    // list). Returns whether it does. configure() turns it on where it can.
+    bool use_wide_sweep(bool on) {
+        wide_window_ = on ? wide_sweep_window() : nullptr;
+        return wide_window_ != nullptr;
+    }
+
     // The list, its springs, the reference positions, the skins and the sort order, to
     // a checkpoint and back (lib/dem/checkpoint.cpp); restore() after the
     // same configure().
@@ -76,7 +87,9 @@ public:
 
 private:
     void sort_into_columns(const double* x, const double* y);
-    void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same, double widest);
+    template <class Window>
+    void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same, double widest,
+                   Window window);
     void sort_pairs();
     void carry_history();
 
@@ -84,6 +97,7 @@ private:
     double cutoff_ = 0, max_skin_ = 0, width_ = 0;
     int columns_ = 1;
     bool history_ = false;
+    SweepWindow wide_window_ = nullptr;  // the wide sweep, or nullptr: one candidate at a time
     std::int64_t builds_ = 0;
     std::vector<std::uint32_t> first_, second_;
     std::vector<double> xi_;
@@ -91,7 +105,8 @@ private:
     std::vector<double> skin_, trigger2_;        // each disk's skin at the last build, and its square
     std::vector<std::uint32_t> order_;           // disks sorted by (column, y)
     std::vector<double> xs_, ys_, hs_;           // their positions and half reaches (cutoff/2 + skin) in
-    std::vector<std::uint32_t> ids_;             // that order, and their indices, each column ended by a sentinel
+    std::vector<std::uint32_t> ids_;             // that order, and their indices, each column ended by a sentinel,
+                                                 // and 8 entries of padding for the wide window
     std::vector<int> column_of_;                 // column of each disk at this build
     std::vector<std::size_t> column_start_;      // ranges of order_ per column
     // Scratch of a build: the sweep's pairs (swept_ of them) before sorting,

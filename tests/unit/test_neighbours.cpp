@@ -181,6 +181,57 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
     }
 }
 
+TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep does", "[dem][neighbours]") {
+    // sweep.hpp: eight candidates at a time (AVX-512) must keep exactly the
+    // candidates one at a time keeps. Beds of every density from the
+    // paper's (~1 disk per unit area) to four times it, where a window
+    // holds up to ~30 candidates and so spans several blocks of eight, one
+    // to 25 columns, skins drawn per disk with some at the cap, and pairs
+    // placed at exactly their reach (kept by neither: the test is `<`).
+    vt::Neighbours wide, one;
+    std::int64_t pairs = 0, states = 0;
+    for (const double width : {1.2, 11.0, 40.0}) {
+        for (const double area : {1.0, 0.25}) {
+            const std::size_t n = 200;
+            const double cutoff = 1.0, max_skin = 0.3;
+            vt::Rng rng(static_cast<std::uint64_t>(width * 100 + area * 10));
+            std::vector<double> x(n), y(n), skin(n);
+            wide.configure(n, cutoff, max_skin, width, false);
+            one.configure(n, cutoff, max_skin, width, false);
+            if (!wide.use_wide_sweep(true)) WARN("this CPU has no AVX-512: both lists come from the one-at-a-time sweep");
+            REQUIRE_FALSE(one.use_wide_sweep(false));
+            const double height = static_cast<double>(n) * area / width;
+            for (int round = 0; round < 200; ++round) {
+                for (std::size_t k = 0; k < n; ++k) {
+                    x[k] = -0.4 + (width + 0.8) * rng.uniform();
+                    y[k] = height * rng.uniform();
+                    skin[k] = rng.uniform() < 0.2 ? max_skin : max_skin * rng.uniform();
+                }
+                // Disk 1 at exactly its pair's reach, 1.5, above disk 0:
+                // same x, heights a whole number and that plus 1.5 (exact).
+                skin[0] = skin[1] = 0.25;
+                x[1] = x[0];
+                y[0] = std::floor(y[0]);
+                y[1] = y[0] + cutoff + 0.5;
+                REQUIRE(wide.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+                REQUIRE(one.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+                REQUIRE(wide.pairs() == one.pairs());
+                bool same = true, reach_pair = false;
+                for (std::size_t p = 0; p < one.pairs(); ++p) {
+                    same = same && wide.first()[p] == one.first()[p] && wide.second()[p] == one.second()[p];
+                    reach_pair = reach_pair || (one.first()[p] == 0 && one.second()[p] == 1);
+                }
+                REQUIRE(same);
+                REQUIRE_FALSE(reach_pair);
+                pairs += static_cast<std::int64_t>(one.pairs());
+                ++states;
+            }
+        }
+    }
+    INFO(pairs << " pairs in " << states << " states");
+    CHECK(pairs > 100 * states);  // the beds are dense enough to test something
+}
+
 TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") {
     std::vector<double> x = {1, 2, 3}, y = {1, 1, 1}, skin = {0.15, 0.15, 0.15};
     vt::Neighbours nb;
