@@ -124,9 +124,9 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
         // Room for every candidate and a block (sweep.hpp), so that the
         // window need not check. The pair goes in as found; sort_pairs
         // orders its two disks, for the candidates kept only.
-        if (swept_first_.size() < m + (b1 - b) + 8) {
-            swept_first_.resize(2 * (m + (b1 - b) + 8));
-            swept_second_.resize(2 * (m + (b1 - b) + 8));
+        if (const std::size_t room = m + (b1 - b) + 8; swept_first_.size() < room) {
+            swept_first_.resize(2 * room);
+            swept_second_.resize(2 * room);
         }
         m = window(c, b, c.xs[a], yi, hi, yi + hi + widest, c.ids[a], swept_first_.data(), swept_second_.data(), m);
     }

@@ -183,9 +183,10 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
 
 TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep does", "[dem][neighbours]") {
     // sweep.hpp: eight candidates at a time (AVX-512) must keep exactly the
-    // candidates one at a time keeps. Beds of every density from the
-    // paper's (~1 disk per unit area) to four times it, where a window
-    // holds up to ~30 candidates and so spans several blocks of eight, one
+    // candidates one at a time keeps. Beds at the paper's density (~1 disk
+    // per unit area) and at four times it, where a window's area (some 1.6
+    // by 1.2 to 3.2 by 1.8 at these skins and columns) holds ~8 to ~23
+    // candidates on average and so spans one to three blocks of eight, one
     // to 25 columns, skins drawn per disk with some at the cap, and pairs
     // placed at exactly their reach (kept by neither: the test is `<`).
     vt::Neighbours wide, one;
