@@ -77,9 +77,17 @@ grep -qE '^cellify: error: <stdin>: truncated stream: (a partial frame|end of da
 echo "dem killed: $(cat "$scratch/err")"
 
 # A stream cut short, through the whole chain: cellify says why, einstein
-# that its input is empty, and pipefail fails the pipeline.
+# that its input is empty, and pipefail fails the pipeline. The cut is
+# halfway through frame 21 (a frame is 16 + 4 * 100 * 2 bytes), after the
+# header, whose length depends on the paths in its command line: a fixed
+# byte count fell on a frame boundary for one clone's path.
+short=("$BIN/dem" --no-progress --duration 5 --equilibrate 0 "$scene")
+"${short[@]}" >"$scratch/short.traj" 2>/dev/null
+header=$(grep -abo '^end_header$' "$scratch/short.traj" | head -1 | cut -d: -f1)
+[[ -n $header ]] || fail "dem's stream has no end_header line"
+cut=$((header + 11 + 20 * 816 + 408))
 set +e
-"$BIN/dem" --no-progress --duration 5 --equilibrate 0 "$scene" 2>/dev/null | head -c 20000 |
+"${short[@]}" 2>/dev/null | head -c $cut |
     "$BIN/cellify" 2>"$scratch/cellify.err" | "$BIN/einstein" - >"$scratch/flow" 2>"$scratch/einstein.err"
 status=$?
 set -e
