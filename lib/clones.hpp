@@ -10,13 +10,16 @@
 // and other CPUs have neither: there the functions are compiled once, for
 // the baseline, with the same bits.
 //
-// VT_CLONES (the simulator's sweeps and contact laws): AVX2. An AVX-512
-// copy gave the same bits and the same speed (bench-dem, 3 alternating
-// runs each, docs/performance.md, session 7), so it is not built.
+// VT_CLONES (the simulator's sweeps and contact laws): x86-64-v4 (AVX-512
+// with its 32 vector registers) and AVX2. The x86-64-v4 copy gave the same
+// bits, 2 % less time frictionless and 5 % less with friction (paired
+// runs, docs/performance.md, session 10; session 7's three runs each had
+// not told it from the AVX2 copy). The copy has FMA instructions, which
+// -ffp-contract=off keeps it from using.
 // VT_VECTOR_CLONES (the stream readers' and cellify's per-particle loops):
 // AVX-512 as well, which made bench-cellify 1.3 times faster there.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define VT_CLONES __attribute__((target_clones("avx2", "default")))
+#define VT_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #define VT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define VT_CLONES
