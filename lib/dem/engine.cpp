@@ -8,6 +8,7 @@
 #include "clones.hpp"
 #include "dem/laws.hpp"
 #include "dem/pair_law.hpp"
+#include "dem/records.hpp"
 #include "errors.hpp"
 
 namespace vt {
@@ -169,7 +170,8 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
     : scene_(scene),
       n_(static_cast<std::size_t>(scene.particles())),
       forced_(std::move(forced)),
-      batch_(scene.friction() ? new PairBatch : nullptr) {
+      batch_(scene.friction() ? new PairBatch : nullptr),
+      use_records_(scene.friction() && ContactRecords::available()) {
     for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.ax, &s_.ay, &vpx_, &vpy_}) v->assign(n_, 0);
     if (scene_.friction())
         for (auto* v : {&s_.w, &s_.alpha, &s_.xi_left, &s_.xi_right, &s_.xi_bottom, &s_.xi_lid, &wp_})
@@ -213,6 +215,11 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
     skin_cap_ = skin_cap_diameters * 2 * max_radius_;
     skins_.assign(n_, 0);
     initialise(scene_.seed);
+}
+
+bool Engine::use_contact_records(bool on) {
+    use_records_ = on && scene_.friction() && ContactRecords::available();
+    return use_records_;
 }
 
 Engine::~Engine() = default;
@@ -599,9 +606,23 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         PairIn common{};  // the reach and law of every pair, unless each has its own
         if constexpr (!S::per_pair) common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
         PairBatch& b = *batch_;
+        // Through per-disk records where the CPU has AVX-512 (records.hpp),
+        // else one quantity at a time: the same bits.
+        const bool by_records = use_records_;
+        if (by_records) records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()});
         for (std::size_t q0 = 0; q0 < m; q0 += PairBatch::capacity) {
             const std::size_t c = std::min(PairBatch::capacity, m - q0);
-            for (std::size_t q = 0; q < c; ++q) b.put<Friction, S::per_pair>(q, gather(q0 + q));
+            if (by_records) {
+                records_.gather(c, touching + q0, first, second, xi, b);
+                if constexpr (S::per_pair)
+                    for (std::size_t q = 0; q < c; ++q) {
+                        const std::uint32_t p = touching[q0 + q], i = first[p], j = second[p];
+                        const NormalLaw law = view.pair(i, j);
+                        b.reach[q] = view.reach(i, j), b.k[q] = law.k, b.eta[q] = law.eta;
+                    }
+            } else {
+                for (std::size_t q = 0; q < c; ++q) b.put<Friction, S::per_pair>(q, gather(q0 + q));
+            }
             pair_contacts<Friction, S::per_pair>(c, b, common, ratios, xi_dt);
             for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
         }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dem/neighbours.hpp"
+#include "dem/records.hpp"
 #include "rng.hpp"
 #include "scene.hpp"
 #include "trajectory.hpp"
@@ -90,6 +91,11 @@ public:
     void save(CheckpointWriter& w) const;
     void restore(const CheckpointReader& r);
 
+    // Whether the contact law with friction gathers its inputs through
+    // per-disk records (dem/records.hpp): where the CPU has AVX-512, unless
+    // turned off (tests: both give the same bits). Returns whether it does.
+    bool use_contact_records(bool on);
+
     const State& state() const { return s_; }
     const Scene& scene() const { return scene_; }
     const RunStats& stats() const { return stats_; }
@@ -147,6 +153,8 @@ private:
     // and inverses (pair_law.hpp, separations()).
     std::vector<double> contact_d2_, contact_dist_, contact_inv_;
     std::unique_ptr<PairBatch> batch_;
+    ContactRecords records_;
+    bool use_records_ = false;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
     // The bottom's position and velocity at time bottom_t_ (move_bottom()).
     mutable double bottom_t_ = NAN, bottom_y_ = 0, bottom_v_ = 0;

@@ -352,3 +352,24 @@ TEST_CASE("neighbours: the trajectory does not depend on the skins", "[dem][neig
             }
         }
 }
+
+TEST_CASE("neighbours: the trajectory does not depend on how the contact law gathers its inputs", "[dem][neighbours]") {
+    // With friction the law's inputs come from per-disk records where the
+    // CPU has AVX-512 (dem/records.hpp), one quantity at a time elsewhere:
+    // both paper scenes (one species and two) give the same bits either way.
+    for (const char* scene : {"uniform", "segregated"}) {
+        vt::Engine records(vt_test::paper_scene(scene, {"friction.mu=0.5"}));
+        vt::Engine one(vt_test::paper_scene(scene, {"friction.mu=0.5"}));
+        if (!records.use_contact_records(true)) WARN("this CPU has no AVX-512: both runs gather one quantity at a time");
+        REQUIRE_FALSE(one.use_contact_records(false));
+        records.run(20000);
+        one.run(20000);
+        INFO(scene);
+        CHECK(records.state().x == one.state().x);
+        CHECK(records.state().y == one.state().y);
+        CHECK(records.state().vx == one.state().vx);
+        CHECK(records.state().vy == one.state().vy);
+        CHECK(records.state().w == one.state().w);
+        CHECK(records.state().xi_bottom == one.state().xi_bottom);
+    }
+}

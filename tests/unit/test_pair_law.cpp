@@ -1,7 +1,8 @@
 // The contact evaluator alone (lib/dem/pair_law.hpp): its sign conventions
 // on contacts worked out by hand, and its batched form, which must give the
 // bits of the one-contact form whatever the vector width the machine picks
-// (the trajectory is pinned bit for bit: tests/data/dem-golden.md5).
+// (the trajectory is pinned bit for bit: tests/data/dem-golden.md5), as
+// must the gathering of its inputs through records (lib/dem/records.hpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "dem/pair_law.hpp"
+#include "dem/records.hpp"
 #include "rng.hpp"
 
 namespace {
@@ -132,5 +134,56 @@ TEST_CASE("pair law: separations in one pass give the bits of one contact at a t
         }
         INFO(m << " contacts");
         CHECK(differ == 0);
+    }
+}
+
+TEST_CASE("pair law: contact records gather the inputs one quantity at a time would", "[dem][pair_law]") {
+    // dem/records.hpp: with friction the engine fills the batch from a
+    // record per disk (AVX-512). Every input must have the bits of
+    // PairIn's definition, x_j - x_i and w_i r_i + w_j r_j, for beds whose
+    // size leaves every remainder of a block of eight disks and batches that
+    // leave every remainder of a block of eight contacts; radii per disk
+    // (the multi-species case), values of both signs and signed zeros.
+    if (!vt::ContactRecords::available()) {
+        WARN("this CPU has no AVX-512: the engine gathers one quantity at a time, and there are no records to test");
+        return;
+    }
+    for (const std::size_t n : {std::size_t{2}, std::size_t{7}, std::size_t{8}, std::size_t{9}, std::size_t{100}}) {
+        vt::Rng rng(n);
+        std::vector<std::vector<double>> v(9, std::vector<double>(n));  // x y px py wp vx vy w r
+        for (std::size_t a = 0; a < 9; ++a)
+            for (std::size_t k = 0; k < n; ++k) {
+                const double u = rng.uniform();
+                v[a][k] = a == 8 ? 0.4 + 0.2 * u : u < 0.1 ? (u < 0.05 ? 0.0 : -0.0) : 50 * (u - 0.5);
+            }
+        const vt::DiskInputs d{v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(),
+                               v[5].data(), v[6].data(), v[7].data(), v[8].data()};
+        vt::ContactRecords records;
+        records.build(n, d);
+        for (const std::size_t c : {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{13}, vt::PairBatch::capacity}) {
+            std::vector<std::uint32_t> first(2 * c), second(2 * c), touching(c);
+            std::vector<double> xi(2 * c);
+            for (std::size_t p = 0; p < 2 * c; ++p) {
+                first[p] = static_cast<std::uint32_t>(rng.below(n - 1));
+                second[p] = static_cast<std::uint32_t>(first[p] + 1 + rng.below(n - 1 - first[p]));
+                xi[p] = 0.01 * (rng.uniform() - 0.5);
+            }
+            for (std::size_t q = 0; q < c; ++q) touching[q] = static_cast<std::uint32_t>(2 * q + rng.below(2));
+            vt::PairBatch b;
+            records.gather(c, touching.data(), first.data(), second.data(), xi.data(), b);
+            std::size_t differ = 0;
+            for (std::size_t q = 0; q < c; ++q) {
+                const std::uint32_t p = touching[q], i = first[p], j = second[p];
+                auto minus = [&](std::size_t a) { return v[a][j] - v[a][i]; };
+                auto spin = [&](std::size_t a) { return v[a][i] * v[8][i] + v[a][j] * v[8][j]; };
+                differ += !same_bits(b.dx[q], minus(0)) + !same_bits(b.dy[q], minus(1)) +
+                          !same_bits(b.dvxp[q], minus(2)) + !same_bits(b.dvyp[q], minus(3)) +
+                          !same_bits(b.spinp[q], spin(4)) + !same_bits(b.dvxh[q], minus(5)) +
+                          !same_bits(b.dvyh[q], minus(6)) + !same_bits(b.spinh[q], spin(7)) +
+                          !same_bits(b.xi[q], xi[p]);
+            }
+            INFO(n << " disks, " << c << " contacts");
+            CHECK(differ == 0);
+        }
     }
 }
