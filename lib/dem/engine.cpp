@@ -520,6 +520,8 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
 // pays where the law is long and the CPU has AVX2 (docs/performance.md,
 // session 4); the frictionless law is too short to pay for the extra passes
 // (the same time, more instructions), so it runs inline, contact by contact.
+// Where the CPU has AVX-512 the gathering reads a record per disk
+// (dem/records.hpp, session 10); frictionless, records did not pay.
 template <class S, bool Friction>
 void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
                          double& worst) {
