@@ -78,7 +78,7 @@ std::string command_line(int argc, char** argv, const std::vector<std::string>& 
 bool stderr_is_tty() { return isatty(STDERR_FILENO) != 0; }
 
 void buffer_stream_stdout() {
-    static char buffer[1 << 20];
+    static char buffer[stream_buffer_bytes];
     std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
 #ifdef F_SETPIPE_SZ
     struct stat st;

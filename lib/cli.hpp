@@ -1,6 +1,7 @@
 #pragma once
 // What every tool's thin main shares: catching errors once, mapping them to
 // exit codes, the provenance line, and stderr reporting.
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,5 +33,6 @@ bool stderr_is_tty();
 // F_SETPIPE_SZ; the default 64 KiB made `dem | cellify` hand over the CPU at
 // every 80 frames: 30 % more wall time than dem alone, 6 % with 1 MiB).
 void buffer_stream_stdout();
+constexpr std::size_t stream_buffer_bytes = 1 << 20;  // that buffer's size
 
 }  // namespace vt
