@@ -170,8 +170,8 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
     : scene_(scene),
       n_(static_cast<std::size_t>(scene.particles())),
       forced_(std::move(forced)),
-      batch_(scene.friction() ? new PairBatch : nullptr),
-      use_records_(scene.friction() && ContactRecords::available()) {
+      batch_(scene.friction() || ContactRecords::available() ? new PairBatch : nullptr),
+      use_records_(ContactRecords::available()) {
     for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.ax, &s_.ay, &vpx_, &vpy_}) v->assign(n_, 0);
     if (scene_.friction())
         for (auto* v : {&s_.w, &s_.alpha, &s_.xi_left, &s_.xi_right, &s_.xi_bottom, &s_.xi_lid, &wp_})
@@ -218,7 +218,7 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
 }
 
 bool Engine::use_contact_records(bool on) {
-    use_records_ = on && scene_.friction() && ContactRecords::available();
+    use_records_ = on && ContactRecords::available();
     return use_records_;
 }
 
@@ -520,8 +520,10 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
 // pays where the law is long and the CPU has AVX2 (docs/performance.md,
 // session 4); the frictionless law is too short to pay for the extra passes
 // (the same time, more instructions), so it runs inline, contact by contact.
-// Where the CPU has AVX-512 the gathering reads a record per disk
-// (dem/records.hpp, session 10); frictionless, records did not pay.
+// Where the CPU has AVX-512 the touch test and the gathering read a record
+// per disk (dem/records.hpp, session 10): with one species in one pass that
+// fills the batches, with friction and frictionless alike (the law then
+// batched without friction too); with several species the gathering only.
 template <class S, bool Friction>
 void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
                          double& worst) {
@@ -530,8 +532,8 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     const std::uint32_t* __restrict second = nb_.second();
     double* __restrict xi = Friction ? nb_.xi() : nullptr;
     const std::size_t pairs = nb_.pairs();
-    if (touching_.size() < pairs) {
-        touching_.resize(pairs);
+    if (touching_.size() < pairs + 8) {  // 8 of room: records_.touch() stores blocks
+        touching_.resize(pairs + 8);
         if constexpr (!batched) {
             contact_d2_.resize(pairs);
             contact_dist_.resize(pairs);
@@ -546,6 +548,51 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     // and the view it reloaded them at every pair and contact, since the
     // stores might alias them.
     const S view = sp;
+
+    const double* __restrict vx = s_.vx.data();  // half-step velocities
+    const double* __restrict vy = s_.vy.data();
+    const double* __restrict px = vpx_.data();   // predicted velocities
+    const double* __restrict py = vpy_.data();
+    const double* __restrict w = Friction ? s_.w.data() : nullptr;
+    const double* __restrict wp = Friction ? wp_.data() : nullptr;
+    const CoulombLaw ratios{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // scaled per law
+    const double xi_dt = xi_dt_;
+    double largest = worst;
+    auto add = [&](std::size_t q, const PairOut& o) {
+        const std::uint32_t p = touching[q], i = first[p], j = second[p];
+        if (o.delta >= view.pair_limit(i, j)) report_overlap(i, j, o.delta);  // >=: coinciding centres have no normal
+        if constexpr (Friction) {
+            xi[p] = o.xi;
+            tq[i] -= o.ft * view.radius(i);
+            tq[j] -= o.ft * view.radius(j);
+        }
+        fx[j] += o.fx;
+        fy[j] += o.fy;
+        fx[i] -= o.fx;
+        fy[i] -= o.fy;
+        largest = o.delta > largest ? o.delta : largest;
+    };
+
+    // One reach for every pair, and AVX-512: the touch test and the
+    // gathering in one pass through per-disk records (dem/records.hpp), then
+    // the law over each batch, with and without friction.
+    if constexpr (!S::per_pair) {
+        if (use_records_) {
+            records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()}, Friction);
+            PairIn common{};
+            common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
+            PairBatch& b = *batch_;
+            for (std::size_t k = 0, q0 = 0; k < pairs;) {
+                const std::size_t c =
+                    records_.touch(k, pairs, first, second, common.reach, Friction, xi, touching + q0, b);
+                pair_contacts<Friction, false>(c, b, common, ratios, xi_dt);
+                for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
+                q0 += c;
+            }
+            worst = largest;
+            return;
+        }
+    }
 
     // `!(d2 >= reach^2)` so that a NaN distance counts as touching and
     // reaches the checks, as a NaN position must.
@@ -562,15 +609,6 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         if constexpr (Friction) xi[p] = select(touches, xi[p], 0.0);  // a contact that ended releases its spring
     }
 
-    const double* __restrict vx = s_.vx.data();  // half-step velocities
-    const double* __restrict vy = s_.vy.data();
-    const double* __restrict px = vpx_.data();   // predicted velocities
-    const double* __restrict py = vpy_.data();
-    const double* __restrict w = Friction ? s_.w.data() : nullptr;
-    const double* __restrict wp = Friction ? wp_.data() : nullptr;
-    const CoulombLaw ratios{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // scaled per law
-    const double xi_dt = xi_dt_;
-    double largest = worst;
     auto gather = [&](std::size_t q) {
         const std::uint32_t p = touching[q], i = first[p], j = second[p];
         PairIn c{};
@@ -590,20 +628,6 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         c.law = view.pair(i, j);
         return c;
     };
-    auto add = [&](std::size_t q, const PairOut& o) {
-        const std::uint32_t p = touching[q], i = first[p], j = second[p];
-        if (o.delta >= view.pair_limit(i, j)) report_overlap(i, j, o.delta);  // >=: coinciding centres have no normal
-        if constexpr (Friction) {
-            xi[p] = o.xi;
-            tq[i] -= o.ft * view.radius(i);
-            tq[j] -= o.ft * view.radius(j);
-        }
-        fx[j] += o.fx;
-        fy[j] += o.fy;
-        fx[i] -= o.fx;
-        fy[i] -= o.fy;
-        largest = o.delta > largest ? o.delta : largest;
-    };
     if constexpr (batched) {
         PairIn common{};  // the reach and law of every pair, unless each has its own
         if constexpr (!S::per_pair) common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
@@ -611,7 +635,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         // Through per-disk records where the CPU has AVX-512 (records.hpp),
         // else one quantity at a time: the same bits.
         const bool by_records = use_records_;
-        if (by_records) records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()});
+        if (by_records) records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()}, true);
         for (std::size_t q0 = 0; q0 < m; q0 += PairBatch::capacity) {
             const std::size_t c = std::min(PairBatch::capacity, m - q0);
             if (by_records) {

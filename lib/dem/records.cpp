@@ -20,7 +20,7 @@ namespace vt {
 #endif
 namespace {
 
-#define VT_AVX512 __attribute__((target("avx512f")))
+#define VT_AVX512 __attribute__((target("avx512f,avx512vl,popcnt")))
 
 static_assert(PairBatch::capacity % 8 == 0, "gather() writes whole blocks of eight contacts");
 
@@ -43,19 +43,49 @@ VT_AVX512 inline void transpose8(__m512d* a) {
     a[3] = _mm512_shuffle_f64x2(u3, u7, 0x44), a[7] = _mm512_shuffle_f64x2(u3, u7, 0xEE);
 }
 
-// Eight disks at a time: the eight arrays loaded (past n, zeros), the
-// spins multiplied by the radii, transposed into eight records.
+// Four vectors of eight doubles (x, y, px, py of eight pairs or disks)
+// to and from four-double rows, the first half of each record: rows l and
+// l + 4 share a vector, row l in its low half.
+VT_AVX512 inline void fields_to_rows(const __m512d* f, __m512d* rows) {
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    const __m512d t0 = _mm512_unpacklo_pd(f[0], f[1]), t1 = _mm512_unpackhi_pd(f[0], f[1]);
+    const __m512d t2 = _mm512_unpacklo_pd(f[2], f[3]), t3 = _mm512_unpackhi_pd(f[2], f[3]);
+    rows[0] = _mm512_permutex2var_pd(t0, lo, t2), rows[2] = _mm512_permutex2var_pd(t0, hi, t2);
+    rows[1] = _mm512_permutex2var_pd(t1, lo, t3), rows[3] = _mm512_permutex2var_pd(t1, hi, t3);
+}
+VT_AVX512 inline void rows_to_fields(const __m512d* rows, __m512d* f) {
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    const __m512d t0 = _mm512_unpacklo_pd(rows[0], rows[1]), t1 = _mm512_unpackhi_pd(rows[0], rows[1]);
+    const __m512d t2 = _mm512_unpacklo_pd(rows[2], rows[3]), t3 = _mm512_unpackhi_pd(rows[2], rows[3]);
+    f[0] = _mm512_permutex2var_pd(t0, lo, t2), f[2] = _mm512_permutex2var_pd(t0, hi, t2);
+    f[1] = _mm512_permutex2var_pd(t1, lo, t3), f[3] = _mm512_permutex2var_pd(t1, hi, t3);
+}
+
+// Eight disks at a time: the arrays loaded (past n, zeros), the spins
+// multiplied by the radii, transposed into eight records. Frictionless,
+// the first half of each record only (x, y, px, py).
+template <bool Friction>
 VT_AVX512 void build_wide(std::size_t n, const DiskInputs& d, double* __restrict rec) {
     for (std::size_t k = 0; k < n; k += 8) {
         const __mmask8 in = n - k >= 8 ? 0xFF : static_cast<__mmask8>((1u << (n - k)) - 1);
-        const __m512d r = _mm512_maskz_loadu_pd(in, d.r + k);
-        __m512d a[8] = {_mm512_maskz_loadu_pd(in, d.x + k),  _mm512_maskz_loadu_pd(in, d.y + k),
-                        _mm512_maskz_loadu_pd(in, d.px + k), _mm512_maskz_loadu_pd(in, d.py + k),
-                        _mm512_mul_pd(_mm512_maskz_loadu_pd(in, d.wp + k), r),
-                        _mm512_maskz_loadu_pd(in, d.vx + k), _mm512_maskz_loadu_pd(in, d.vy + k),
-                        _mm512_mul_pd(_mm512_maskz_loadu_pd(in, d.w + k), r)};
-        transpose8(a);
-        for (int l = 0; l < 8; ++l) _mm512_store_pd(rec + 8 * (k + l), a[l]);
+        __m512d a[8] = {_mm512_maskz_loadu_pd(in, d.x + k), _mm512_maskz_loadu_pd(in, d.y + k),
+                        _mm512_maskz_loadu_pd(in, d.px + k), _mm512_maskz_loadu_pd(in, d.py + k)};
+        if constexpr (Friction) {
+            const __m512d r = _mm512_maskz_loadu_pd(in, d.r + k);
+            a[4] = _mm512_mul_pd(_mm512_maskz_loadu_pd(in, d.wp + k), r);
+            a[5] = _mm512_maskz_loadu_pd(in, d.vx + k);
+            a[6] = _mm512_maskz_loadu_pd(in, d.vy + k);
+            a[7] = _mm512_mul_pd(_mm512_maskz_loadu_pd(in, d.w + k), r);
+            transpose8(a);
+            for (int l = 0; l < 8; ++l) _mm512_store_pd(rec + 8 * (k + l), a[l]);
+        } else {
+            __m512d rows[4];
+            fields_to_rows(a, rows);
+            for (int l = 0; l < 4; ++l) {
+                _mm256_store_pd(rec + 8 * (k + l), _mm512_castpd512_pd256(rows[l]));
+                _mm256_store_pd(rec + 8 * (k + l + 4), _mm512_extractf64x4_pd(rows[l], 1));
+            }
+        }
     }
 }
 
@@ -91,34 +121,94 @@ VT_AVX512 void gather_wide(std::size_t c, const std::uint32_t* __restrict touchi
     }
 }
 
+// Frictionless, from the first half of the records: x_j - x_i, four at a
+// time; pairs l and l + 4 in one vector for rows_to_fields().
+template <bool Friction>
+VT_AVX512 std::size_t touch_wide(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
+                               const std::uint32_t* __restrict second, const double* __restrict rec, double reach,
+                               double* __restrict xi, std::uint32_t* __restrict touching, PairBatch& b) {
+    const __m512i flip = _mm512_set_epi64(0, INT64_MIN, INT64_MIN, 0, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN);
+    const __m512d reach2 = _mm512_set1_pd(reach * reach), zero = _mm512_setzero_pd();
+    const __m256i lanes = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
+    double* const out[8] = {b.dx, b.dy, b.dvxp, b.dvyp, b.spinp, b.dvxh, b.dvyh, b.spinh};
+    constexpr int inputs = Friction ? 8 : 4;
+    std::size_t c = 0, k = at;
+    while (k < pairs && c + 8 <= PairBatch::capacity) {
+        const std::size_t here = pairs - k < 8 ? pairs - k : 8;
+        __m512d a[8];
+        if constexpr (Friction) {
+            for (std::size_t l = 0; l < 8; ++l) {
+                a[l] = zero;
+                if (l < here) a[l] = contact_inputs(rec, first[k + l], second[k + l], flip);
+            }
+            transpose8(a);
+        } else {
+            __m256d d[8];
+            for (std::size_t l = 0; l < 8; ++l) {
+                d[l] = _mm256_setzero_pd();
+                if (l < here)
+                    d[l] = _mm256_sub_pd(_mm256_load_pd(rec + 8 * second[k + l]), _mm256_load_pd(rec + 8 * first[k + l]));
+            }
+            __m512d rows[4];
+            for (int l = 0; l < 4; ++l) rows[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[l]), d[l + 4], 1);
+            rows_to_fields(rows, a);
+        }
+        const __mmask8 valid = static_cast<__mmask8>((1u << here) - 1);
+        const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(a[0], a[0]), _mm512_mul_pd(a[1], a[1]));
+        const __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, d2, reach2, _CMP_NGE_UQ);  // !(d2 >= reach^2)
+        for (int f = 0; f < inputs; ++f) _mm512_storeu_pd(out[f] + c, _mm512_maskz_compress_pd(keep, a[f]));
+        const __m256i ks = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(touching + c), _mm256_maskz_compress_epi32(keep, ks));
+        if constexpr (Friction) {
+            _mm512_storeu_pd(b.xi + c, _mm512_maskz_compress_pd(keep, _mm512_maskz_loadu_pd(valid, xi + k)));
+            _mm512_mask_storeu_pd(xi + k, static_cast<__mmask8>(valid & ~keep), zero);  // contacts that ended
+        }
+        c += static_cast<std::size_t>(__builtin_popcount(keep));
+        k += here;
+    }
+    at = k;
+    return c;
+}
+
 }  // namespace
 
 bool ContactRecords::available() {
-    static const bool cpu = __builtin_cpu_supports("avx512f");
+    static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
     return cpu;
 }
 
-void ContactRecords::build(std::size_t n, const DiskInputs& d) {
+void ContactRecords::build(std::size_t n, const DiskInputs& d, bool friction) {
     // Whole blocks of eight records, 64-byte aligned.
     const std::size_t blocks = (n + 7) / 8;
     if (storage_.size() < fields * 8 * blocks + 8) storage_.assign(fields * 8 * blocks + 8, 0);
     const auto at = reinterpret_cast<std::uintptr_t>(storage_.data());
     records_ = reinterpret_cast<double*>((at + 63) & ~std::uintptr_t{63});
-    build_wide(n, d, records_);
+    if (friction) build_wide<true>(n, d, records_);
+    else build_wide<false>(n, d, records_);
 }
 
 void ContactRecords::gather(std::size_t c, const std::uint32_t* touching, const std::uint32_t* first,
                             const std::uint32_t* second, const double* xi, PairBatch& b) const {
     gather_wide(c, touching, first, second, records_, xi, b);
 }
+std::size_t ContactRecords::touch(std::size_t& at, std::size_t pairs, const std::uint32_t* first,
+                                  const std::uint32_t* second, double reach, bool friction, double* xi,
+                                  std::uint32_t* touching, PairBatch& b) const {
+    return friction ? touch_wide<true>(at, pairs, first, second, records_, reach, xi, touching, b)
+                    : touch_wide<false>(at, pairs, first, second, records_, reach, xi, touching, b);
+}
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
 #else
 bool ContactRecords::available() { return false; }
-void ContactRecords::build(std::size_t, const DiskInputs&) {}
+void ContactRecords::build(std::size_t, const DiskInputs&, bool) {}
 void ContactRecords::gather(std::size_t, const std::uint32_t*, const std::uint32_t*, const std::uint32_t*,
                             const double*, PairBatch&) const {}
+std::size_t ContactRecords::touch(std::size_t&, std::size_t, const std::uint32_t*, const std::uint32_t*, double, bool,
+                                  double*, std::uint32_t*, PairBatch&) const {
+    return 0;
+}
 #endif
 
 }  // namespace vt

@@ -1,13 +1,15 @@
 #pragma once
-// The gathering of the batched contact law with friction (Engine::
+// The touch test and the gathering of the batched contact law (Engine::
 // pair_forces) through a record per disk: its position, predicted and
 // half-step velocities and spins times radius, eight doubles in one cache
-// line, so that a contact's eight inputs are two vector loads and one
-// subtraction instead of sixteen loads and eight subtractions, and eight
-// contacts go into the batch's arrays by one transposition. AVX-512 (F),
-// where the CPU has it; elsewhere the engine gathers one quantity at a time.
-// The same bits either way: each input is the same IEEE subtraction or sum
-// (docs/performance.md, session 10).
+// line (frictionless, the first four), so that a pair's inputs are two
+// vector loads and one subtraction instead of up to sixteen loads and eight
+// subtractions, and eight pairs are tested and go into the batch's arrays
+// by one transposition. AVX-512 (F and VL), where the CPU has it; elsewhere
+// the engine tests and gathers one pair and one quantity at a time. The
+// same bits either way: each input is the same IEEE subtraction or sum (a
+// NaN input gives a NaN, whose sign may differ: it ends the run either
+// way) (docs/performance.md, session 10).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -29,15 +31,29 @@ public:
     // without it, build() and gather() must not be called.
     static bool available();
 
-    // The records of disks 0 .. n-1. Call before gather(), after the
-    // inputs last changed.
-    void build(std::size_t n, const DiskInputs& d);
+    // The records of disks 0 .. n-1: all eight fields with friction, only
+    // x, y, px, py without (the others need not be given). Call before
+    // gather() or touch(), after the inputs last changed.
+    void build(std::size_t n, const DiskInputs& d, bool friction);
     // Contacts q = 0 .. c-1, the pairs (first[p], second[p]) for p =
     // touching[q], into the batch: dx dy dvxp dvyp spinp dvxh dvyh spinh as
     // PairIn defines them (j - i, and for the spins w_i r_i + w_j r_j), and
     // the spring xi[p]. Writes whole blocks of eight (c <= capacity).
     void gather(std::size_t c, const std::uint32_t* touching, const std::uint32_t* first,
                 const std::uint32_t* second, const double* xi, PairBatch& b) const;
+
+    // The touch test and the gathering in one pass, for pairs of one reach:
+    // the listed pairs (first[k], second[k]) from k = `at` on, eight at a
+    // time, until the batch is full or the list ends (`at` is left past the
+    // pairs tested). Those that touch, !(d2 >= reach^2) with d2 = dx dx +
+    // dy dy (a NaN distance counts, as in the engine's touch test), become
+    // the batch's contacts in list order: touching[c] = k, the inputs as
+    // gather() writes them (with friction; without, dx dy dvxp dvyp only),
+    // and with friction the spring xi[k], the springs of pairs apart being
+    // released (set to 0). Returns the number of contacts. touching needs 8
+    // entries of room past the last contact.
+    std::size_t touch(std::size_t& at, std::size_t pairs, const std::uint32_t* first, const std::uint32_t* second,
+                      double reach, bool friction, double* xi, std::uint32_t* touching, PairBatch& b) const;
 
 private:
     static constexpr std::size_t fields = 8;  // doubles per record: one 64-byte cache line

@@ -102,7 +102,11 @@ for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
 done
 kill -KILL -- -"$pid"
 wait "$pid" 2>/dev/null || true
-[[ -e $d/k.dem && -e $d/k.cellify ]] || fail "runner: no checkpoints after the SIGKILL"
+# A checkpoint is renamed to .prev before its successor takes its name, so
+# a kill between the two renames leaves the .prev alone, which the runner
+# resumes from (a CI run caught that window once, under load).
+[[ (-e $d/k.dem || -e $d/k.dem.prev) && (-e $d/k.cellify || -e $d/k.cellify.prev) ]] ||
+    fail "runner: no checkpoints after the SIGKILL"
 runs "$d/k" 5 >"$d/table" || fail "runner: after the SIGKILL: exit $?: $(cat "$d/log")"
 cmp "$d/table" "$scratch/sigterm/full" || fail "runner: the table after the SIGKILL differs"
 grep -Eq "^checkpointed.sh: (resuming from $d/k.dem(.prev)? and $d/k.cellify(.prev)? |no two checkpoints)" "$d/log" ||

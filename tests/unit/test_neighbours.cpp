@@ -354,17 +354,19 @@ TEST_CASE("neighbours: the trajectory does not depend on the skins", "[dem][neig
 }
 
 TEST_CASE("neighbours: the trajectory does not depend on how the contact law gathers its inputs", "[dem][neighbours]") {
-    // With friction the law's inputs come from per-disk records where the
-    // CPU has AVX-512 (dem/records.hpp), one quantity at a time elsewhere:
-    // both paper scenes (one species and two) give the same bits either way.
-    for (const char* scene : {"uniform", "segregated"}) {
-        vt::Engine records(vt_test::paper_scene(scene, {"friction.mu=0.5"}));
-        vt::Engine one(vt_test::paper_scene(scene, {"friction.mu=0.5"}));
+    // Where the CPU has AVX-512 the touch test and the law's inputs come
+    // from per-disk records (dem/records.hpp), one pair at a time
+    // elsewhere: both paper scenes (one species and two), with and without
+    // friction, give the same bits either way.
+    for (const char* scene : {"uniform", "segregated"})
+    for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
+        vt::Engine records(vt_test::paper_scene(scene, {mu}));
+        vt::Engine one(vt_test::paper_scene(scene, {mu}));
         if (!records.use_contact_records(true)) WARN("this CPU has no AVX-512: both runs gather one quantity at a time");
         REQUIRE_FALSE(one.use_contact_records(false));
         records.run(20000);
         one.run(20000);
-        INFO(scene);
+        INFO(scene << " " << mu);
         CHECK(records.state().x == one.state().x);
         CHECK(records.state().y == one.state().y);
         CHECK(records.state().vx == one.state().vx);

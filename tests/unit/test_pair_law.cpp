@@ -5,6 +5,7 @@
 // must the gathering of its inputs through records (lib/dem/records.hpp).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -16,6 +17,10 @@
 namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// The records with friction subtract as x_j + (-x_i): the same bits for
+// every number, and a NaN for a NaN, whose sign may differ (a NaN position
+// ends the run at the next check whatever its sign).
+bool same_or_both_nan(double a, double b) { return same_bits(a, b) || (std::isnan(a) && std::isnan(b)); }
 
 vt::PairIn random_contact(vt::Rng& rng) {
     vt::PairIn c{};
@@ -159,7 +164,7 @@ TEST_CASE("pair law: contact records gather the inputs one quantity at a time wo
         const vt::DiskInputs d{v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(),
                                v[5].data(), v[6].data(), v[7].data(), v[8].data()};
         vt::ContactRecords records;
-        records.build(n, d);
+        records.build(n, d, true);
         for (const std::size_t c : {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{13}, vt::PairBatch::capacity}) {
             std::vector<std::uint32_t> first(2 * c), second(2 * c), touching(c);
             std::vector<double> xi(2 * c);
@@ -186,4 +191,77 @@ TEST_CASE("pair law: contact records gather the inputs one quantity at a time wo
             CHECK(differ == 0);
         }
     }
+}
+
+TEST_CASE("pair law: contact records test and gather the listed pairs as the engine's touch test does", "[dem][pair_law]") {
+    // ContactRecords::touch(): the touch test and the gathering in one pass.
+    // The contacts must be the listed pairs with !(d2 >= reach^2), in list
+    // order, NaN distances included, their inputs PairIn's to the bit, and
+    // with friction the springs of the contacts carried and those of the
+    // pairs apart released; over lists whose length leaves every remainder
+    // of a block of eight and fills several batches.
+    if (!vt::ContactRecords::available()) {
+        WARN("this CPU has no AVX-512: the engine's touch test runs one pair at a time, and there are no records to test");
+        return;
+    }
+    for (const bool friction : {false, true})
+        for (const std::size_t pairs : {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{9}, std::size_t{300}}) {
+            const std::size_t n = 40;
+            const double reach = 1;
+            vt::Rng rng(pairs + (friction ? 1000 : 0));
+            std::vector<std::vector<double>> v(9, std::vector<double>(n));  // x y px py wp vx vy w r
+            for (std::size_t a = 0; a < 9; ++a)
+                for (std::size_t k = 0; k < n; ++k)
+                    v[a][k] = a == 8 ? 0.5 : a < 2 ? 3 * rng.uniform() : 20 * (rng.uniform() - 0.5);
+            v[0][3] = NAN;  // a blown-up disk: its pairs count as touching
+            std::vector<std::uint32_t> first(pairs), second(pairs);
+            std::vector<double> xi(pairs), xi_before;
+            for (std::size_t k = 0; k < pairs; ++k) {
+                first[k] = static_cast<std::uint32_t>(rng.below(n - 1));
+                second[k] = static_cast<std::uint32_t>(first[k] + 1 + rng.below(n - 1 - first[k]));
+                xi[k] = 0.01 * (rng.uniform() - 0.5);
+            }
+            xi_before = xi;
+            vt::ContactRecords records;
+            records.build(n, {v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(), v[5].data(),
+                              v[6].data(), v[7].data(), v[8].data()},
+                          friction);
+            std::vector<std::uint32_t> touching(pairs + 8);
+            std::vector<std::uint32_t> want;
+            for (std::size_t k = 0; k < pairs; ++k) {
+                const double dx = v[0][second[k]] - v[0][first[k]], dy = v[1][second[k]] - v[1][first[k]];
+                if (!(dx * dx + dy * dy >= reach * reach)) want.push_back(static_cast<std::uint32_t>(k));
+            }
+            std::size_t got = 0, differ = 0, batches = 0;
+            vt::PairBatch b;
+            for (std::size_t k = 0; k < pairs; ++batches) {
+                const std::size_t c = records.touch(k, pairs, first.data(), second.data(), reach, friction, xi.data(),
+                                                    touching.data() + got, b);
+                for (std::size_t q = 0; q < c; ++q) {
+                    const std::uint32_t p = touching[got + q], i = first[p], j = second[p];
+                    auto minus = [&](std::size_t a) { return v[a][j] - v[a][i]; };
+                    auto spin = [&](std::size_t a) { return v[a][i] * v[8][i] + v[a][j] * v[8][j]; };
+                    auto same = friction ? same_or_both_nan : same_bits;
+                    differ += got + q >= want.size() || p != want[got + q];
+                    differ += !same(b.dx[q], minus(0)) + !same(b.dy[q], minus(1)) + !same(b.dvxp[q], minus(2)) +
+                              !same(b.dvyp[q], minus(3));
+                    if (friction)
+                        differ += !same_bits(b.spinp[q], spin(4)) + !same_bits(b.dvxh[q], minus(5)) +
+                                  !same_bits(b.dvyh[q], minus(6)) + !same_bits(b.spinh[q], spin(7)) +
+                                  !same_bits(b.xi[q], xi_before[p]);
+                }
+                got += c;
+            }
+            std::size_t springs = 0;  // with friction: kept where touching, released elsewhere
+            for (std::size_t k = 0; k < pairs; ++k) {
+                const bool touches = std::find(want.begin(), want.end(), k) != want.end();
+                const double expect = !friction || touches ? xi_before[k] : 0.0;
+                springs += !same_bits(xi[k], expect);
+            }
+            INFO((friction ? "friction, " : "frictionless, ") << pairs << " listed pairs, " << want.size()
+                                                              << " touching, " << batches << " batches");
+            CHECK(got == want.size());
+            CHECK(differ == 0);
+            CHECK(springs == 0);
+        }
 }
