@@ -43,22 +43,15 @@ VT_AVX512 inline void transpose8(__m512d* a) {
     a[3] = _mm512_shuffle_f64x2(u3, u7, 0x44), a[7] = _mm512_shuffle_f64x2(u3, u7, 0xEE);
 }
 
-// Four vectors of eight doubles (x, y, px, py of eight pairs or disks)
-// to and from four-double rows, the first half of each record: rows l and
-// l + 4 share a vector, row l in its low half.
-VT_AVX512 inline void fields_to_rows(const __m512d* f, __m512d* rows) {
+// Four vectors of eight doubles (x, y, px, py of eight disks or pairs) to
+// four-double rows, the first half of each record, rows l and l + 4 in
+// vector l (row l in its low half), and back: the same shuffles do both.
+VT_AVX512 inline void transpose4(const __m512d* in, __m512d* out) {
     const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-    const __m512d t0 = _mm512_unpacklo_pd(f[0], f[1]), t1 = _mm512_unpackhi_pd(f[0], f[1]);
-    const __m512d t2 = _mm512_unpacklo_pd(f[2], f[3]), t3 = _mm512_unpackhi_pd(f[2], f[3]);
-    rows[0] = _mm512_permutex2var_pd(t0, lo, t2), rows[2] = _mm512_permutex2var_pd(t0, hi, t2);
-    rows[1] = _mm512_permutex2var_pd(t1, lo, t3), rows[3] = _mm512_permutex2var_pd(t1, hi, t3);
-}
-VT_AVX512 inline void rows_to_fields(const __m512d* rows, __m512d* f) {
-    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-    const __m512d t0 = _mm512_unpacklo_pd(rows[0], rows[1]), t1 = _mm512_unpackhi_pd(rows[0], rows[1]);
-    const __m512d t2 = _mm512_unpacklo_pd(rows[2], rows[3]), t3 = _mm512_unpackhi_pd(rows[2], rows[3]);
-    f[0] = _mm512_permutex2var_pd(t0, lo, t2), f[2] = _mm512_permutex2var_pd(t0, hi, t2);
-    f[1] = _mm512_permutex2var_pd(t1, lo, t3), f[3] = _mm512_permutex2var_pd(t1, hi, t3);
+    const __m512d t0 = _mm512_unpacklo_pd(in[0], in[1]), t1 = _mm512_unpackhi_pd(in[0], in[1]);
+    const __m512d t2 = _mm512_unpacklo_pd(in[2], in[3]), t3 = _mm512_unpackhi_pd(in[2], in[3]);
+    out[0] = _mm512_permutex2var_pd(t0, lo, t2), out[2] = _mm512_permutex2var_pd(t0, hi, t2);
+    out[1] = _mm512_permutex2var_pd(t1, lo, t3), out[3] = _mm512_permutex2var_pd(t1, hi, t3);
 }
 
 // Eight disks at a time: the arrays loaded (past n, zeros), the spins
@@ -80,7 +73,7 @@ VT_AVX512 void build_wide(std::size_t n, const DiskInputs& d, double* __restrict
             for (int l = 0; l < 8; ++l) _mm512_store_pd(rec + 8 * (k + l), a[l]);
         } else {
             __m512d rows[4];
-            fields_to_rows(a, rows);
+            transpose4(a, rows);
             for (int l = 0; l < 4; ++l) {
                 _mm256_store_pd(rec + 8 * (k + l), _mm512_castpd512_pd256(rows[l]));
                 _mm256_store_pd(rec + 8 * (k + l + 4), _mm512_extractf64x4_pd(rows[l], 1));
@@ -121,8 +114,10 @@ VT_AVX512 void gather_wide(std::size_t c, const std::uint32_t* __restrict touchi
     }
 }
 
-// Frictionless, from the first half of the records: x_j - x_i, four at a
-// time; pairs l and l + 4 in one vector for rows_to_fields().
+// ContactRecords::touch(), eight listed pairs at a time. With friction
+// their inputs as gather_wide() makes them; frictionless from the records'
+// first half, x_j - x_i by one 256-bit subtraction a pair, pairs l and
+// l + 4 in one vector for transpose4().
 template <bool Friction>
 VT_AVX512 std::size_t touch_wide(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
                                const std::uint32_t* __restrict second, const double* __restrict rec, double reach,
@@ -151,7 +146,7 @@ VT_AVX512 std::size_t touch_wide(std::size_t& at, std::size_t pairs, const std::
             }
             __m512d rows[4];
             for (int l = 0; l < 4; ++l) rows[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[l]), d[l + 4], 1);
-            rows_to_fields(rows, a);
+            transpose4(rows, a);
         }
         const __mmask8 valid = static_cast<__mmask8>((1u << here) - 1);
         const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(a[0], a[0]), _mm512_mul_pd(a[1], a[1]));
