@@ -91,9 +91,9 @@ public:
     void save(CheckpointWriter& w) const;
     void restore(const CheckpointReader& r);
 
-    // Whether the contact law with friction gathers its inputs through
+    // Whether the touch test and the contact law's inputs go through
     // per-disk records (dem/records.hpp): where the CPU has AVX-512, unless
-    // turned off (tests: both give the same bits). Returns whether it does.
+    // turned off (tests: both give the same bits). Returns whether they do.
     bool use_contact_records(bool on);
 
     const State& state() const { return s_; }

@@ -28,7 +28,7 @@ struct DiskInputs {
 class ContactRecords {
 public:
     // Whether the CPU (and the compiler) have what the records need;
-    // without it, build() and gather() must not be called.
+    // without it, build(), gather() and touch() must not be called.
     static bool available();
 
     // The records of disks 0 .. n-1: all eight fields with friction, only
