@@ -573,20 +573,29 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         largest = o.delta > largest ? o.delta : largest;
     };
 
-    // One reach for every pair, and AVX-512: the touch test and the
-    // gathering in one pass through per-disk records (dem/records.hpp), then
-    // the law over each batch, with and without friction.
+    // The batched law over contacts q0 .. q0 + c - 1, whose inputs are in
+    // the batch, and their forces added.
+    PairIn common{};  // the reach and law of every pair, unless each has its own
+    if constexpr (!S::per_pair) common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
+    auto law_and_add = [&](std::size_t q0, std::size_t c) {
+        PairBatch& b = *batch_;
+        pair_contacts<Friction, S::per_pair>(c, b, common, ratios, xi_dt);
+        for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
+    };
+    // Per-disk records where the CPU has AVX-512 (dem/records.hpp), for
+    // what reads them: the one pass below, or with friction the gathering.
+    const bool by_records = use_records_ && (Friction || !S::per_pair);
+    if (by_records) records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()}, Friction);
+
+    // One reach for every pair: the touch test and the gathering in one
+    // pass through the records, then the law over each batch, with and
+    // without friction.
     if constexpr (!S::per_pair) {
-        if (use_records_) {
-            records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()}, Friction);
-            PairIn common{};
-            common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
-            PairBatch& b = *batch_;
+        if (by_records) {
             for (std::size_t k = 0, q0 = 0; k < pairs;) {
                 const std::size_t c =
-                    records_.touch(k, pairs, first, second, common.reach, Friction, xi, touching + q0, b);
-                pair_contacts<Friction, false>(c, b, common, ratios, xi_dt);
-                for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
+                    records_.touch(k, pairs, first, second, common.reach, Friction, xi, touching + q0, *batch_);
+                law_and_add(q0, c);
                 q0 += c;
             }
             worst = largest;
@@ -629,13 +638,8 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         return c;
     };
     if constexpr (batched) {
-        PairIn common{};  // the reach and law of every pair, unless each has its own
-        if constexpr (!S::per_pair) common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
+        // Through the records, else one quantity at a time: the same bits.
         PairBatch& b = *batch_;
-        // Through per-disk records where the CPU has AVX-512 (records.hpp),
-        // else one quantity at a time: the same bits.
-        const bool by_records = use_records_;
-        if (by_records) records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()}, true);
         for (std::size_t q0 = 0; q0 < m; q0 += PairBatch::capacity) {
             const std::size_t c = std::min(PairBatch::capacity, m - q0);
             if (by_records) {
@@ -649,8 +653,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
             } else {
                 for (std::size_t q = 0; q < c; ++q) b.put<Friction, S::per_pair>(q, gather(q0 + q));
             }
-            pair_contacts<Friction, S::per_pair>(c, b, common, ratios, xi_dt);
-            for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
+            law_and_add(q0, c);
         }
     } else {
         // The square roots and divisions of all contacts first, 4 per
