@@ -5,6 +5,7 @@
 // Sign conventions in laws.hpp.
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "clones.hpp"
 #include "dem/laws.hpp"
@@ -96,12 +97,16 @@ inline PairOut pair_contact(const PairIn& c, const CoulombLaw& ratios, double xi
 // one object: every quantity of contact q is at a constant offset from one
 // address, where separate buffers would need a register each and the
 // gathering and adding loops ran out of them. The reach and law are stored
-// only when each pair has its own (PerPair).
-struct PairBatch {
+// only when each pair has its own (PerPair). Aligned to a cache line, so
+// that the blocks of eight contacts that ContactRecords stores and the law
+// loads are each one line (docs/performance.md, session 11).
+struct alignas(64) PairBatch {
     static constexpr std::size_t capacity = 64;
     double dx[capacity], dy[capacity], dvxp[capacity], dvyp[capacity], spinp[capacity], dvxh[capacity],
         dvyh[capacity], spinh[capacity], xi[capacity], reach[capacity], k[capacity], eta[capacity],
         delta[capacity], fx[capacity], fy[capacity], ft[capacity];
+    // The contacts' disks, i and j (ContactRecords::touch, with friction).
+    std::uint32_t i[capacity], j[capacity];
     template <bool Friction, bool PerPair>
     void put(std::size_t q, const PairIn& c) {
         dx[q] = c.dx, dy[q] = c.dy, dvxp[q] = c.dvxp, dvyp[q] = c.dvyp;

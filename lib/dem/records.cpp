@@ -114,54 +114,111 @@ VT_AVX512 void gather_wide(std::size_t c, const std::uint32_t* __restrict touchi
     }
 }
 
-// ContactRecords::touch(), eight listed pairs at a time. With friction
-// their inputs as gather_wide() makes them; frictionless from the records'
-// first half, x_j - x_i by one 256-bit subtraction a pair, pairs l and
-// l + 4 in one vector for transpose4().
-template <bool Friction>
-VT_AVX512 std::size_t touch_wide(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
-                               const std::uint32_t* __restrict second, const double* __restrict rec, double reach,
-                               double* __restrict xi, std::uint32_t* __restrict touching, PairBatch& b) {
-    const __m512i flip = _mm512_set_epi64(0, INT64_MIN, INT64_MIN, 0, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN);
-    const __m512d reach2 = _mm512_set1_pd(reach * reach), zero = _mm512_setzero_pd();
+// The lanes of a 128-bit vector into a 512-bit one at position L (AVX-512
+// F: the double-precision insert is DQ's).
+template <int L>
+VT_AVX512 inline __m512d insert128(__m512d v, __m128d x) {
+    return _mm512_castps_pd(_mm512_insertf32x4(_mm512_castpd_ps(v), _mm_castpd_ps(x), L));
+}
+
+// dx dx + dy dy of eight listed pairs (lanes past `here`, 0), from the
+// records' (x, y): one 128-bit subtraction and multiplication a pair, then
+// the two products of each pair added across lanes.
+VT_AVX512 inline __m512d squared_separations(const double* __restrict rec, const std::uint32_t* __restrict i,
+                                             const std::uint32_t* __restrict j, std::size_t here) {
+    __m128d m[8];
+    for (std::size_t l = 0; l < 8; ++l) {
+        m[l] = _mm_setzero_pd();
+        if (l < here) {
+            const __m128d d = _mm_sub_pd(_mm_load_pd(rec + 8 * j[l]), _mm_load_pd(rec + 8 * i[l]));
+            m[l] = _mm_mul_pd(d, d);
+        }
+    }
+    const __m512d lo = insert128<3>(insert128<2>(insert128<1>(_mm512_castpd128_pd512(m[0]), m[1]), m[2]), m[3]);
+    const __m512d hi = insert128<3>(insert128<2>(insert128<1>(_mm512_castpd128_pd512(m[4]), m[5]), m[6]), m[7]);
+    const __m512i xs = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0), ys = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+    return _mm512_add_pd(_mm512_permutex2var_pd(lo, xs, hi), _mm512_permutex2var_pd(lo, ys, hi));
+}
+
+// The lanes of v in `keep`, packed, stored at `to` as a whole block.
+VT_AVX512 inline void store_kept(std::uint32_t* to, __mmask8 keep, __m256i v) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(to), _mm256_maskz_compress_epi32(keep, v));
+}
+
+// ContactRecords::touch() without friction, eight listed pairs at a time:
+// x_j - x_i by one 256-bit subtraction a pair (the records' first half),
+// pairs l and l + 4 in one vector for transpose4(), the touching lanes
+// compressed into the batch.
+VT_AVX512 std::size_t touch_frictionless(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
+                                         const std::uint32_t* __restrict second, const double* __restrict rec,
+                                         double reach, std::uint32_t* __restrict touching, PairBatch& b) {
+    const __m512d reach2 = _mm512_set1_pd(reach * reach);
     const __m256i lanes = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
-    double* const out[8] = {b.dx, b.dy, b.dvxp, b.dvyp, b.spinp, b.dvxh, b.dvyh, b.spinh};
-    constexpr int inputs = Friction ? 8 : 4;
+    double* const out[4] = {b.dx, b.dy, b.dvxp, b.dvyp};
     std::size_t c = 0, k = at;
     while (k < pairs && c + 8 <= PairBatch::capacity) {
         const std::size_t here = pairs - k < 8 ? pairs - k : 8;
-        __m512d a[8];
-        if constexpr (Friction) {
-            for (std::size_t l = 0; l < 8; ++l) {
-                a[l] = zero;
-                if (l < here) a[l] = contact_inputs(rec, first[k + l], second[k + l], flip);
-            }
-            transpose8(a);
-        } else {
-            __m256d d[8];
-            for (std::size_t l = 0; l < 8; ++l) {
-                d[l] = _mm256_setzero_pd();
-                if (l < here)
-                    d[l] = _mm256_sub_pd(_mm256_load_pd(rec + 8 * second[k + l]), _mm256_load_pd(rec + 8 * first[k + l]));
-            }
-            __m512d rows[4];
-            for (int l = 0; l < 4; ++l) rows[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[l]), d[l + 4], 1);
-            transpose4(rows, a);
+        __m256d d[8];
+        for (std::size_t l = 0; l < 8; ++l) {
+            d[l] = _mm256_setzero_pd();
+            if (l < here)
+                d[l] = _mm256_sub_pd(_mm256_load_pd(rec + 8 * second[k + l]), _mm256_load_pd(rec + 8 * first[k + l]));
         }
+        __m512d rows[4], a[4];
+        for (int l = 0; l < 4; ++l) rows[l] = _mm512_insertf64x4(_mm512_castpd256_pd512(d[l]), d[l + 4], 1);
+        transpose4(rows, a);
         const __mmask8 valid = static_cast<__mmask8>((1u << here) - 1);
         const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(a[0], a[0]), _mm512_mul_pd(a[1], a[1]));
         const __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, d2, reach2, _CMP_NGE_UQ);  // !(d2 >= reach^2)
-        for (int f = 0; f < inputs; ++f) _mm512_storeu_pd(out[f] + c, _mm512_maskz_compress_pd(keep, a[f]));
-        const __m256i ks = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(touching + c), _mm256_maskz_compress_epi32(keep, ks));
-        if constexpr (Friction) {
-            _mm512_storeu_pd(b.xi + c, _mm512_maskz_compress_pd(keep, _mm512_maskz_loadu_pd(valid, xi + k)));
-            _mm512_mask_storeu_pd(xi + k, static_cast<__mmask8>(valid & ~keep), zero);  // contacts that ended
-        }
+        for (int f = 0; f < 4; ++f) _mm512_storeu_pd(out[f] + c, _mm512_maskz_compress_pd(keep, a[f]));
+        store_kept(touching + c, keep, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes));
         c += static_cast<std::size_t>(__builtin_popcount(keep));
         k += here;
     }
     at = k;
+    return c;
+}
+
+// ContactRecords::touch() with friction, in two passes. First the test,
+// eight listed pairs at a time from the records' (x, y), compressing only
+// the touching pairs' indices, disks and springs. Then the eight inputs of
+// the contacts, a third of the pairs listed, eight at a time as
+// gather_wide() makes them, stored as whole aligned blocks. Compressing
+// all eight inputs of every listed pair took a quarter more time: a
+// compress is slow on AMD's cores (docs/performance.md, session 11).
+VT_AVX512 std::size_t touch_friction(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
+                                     const std::uint32_t* __restrict second, const double* __restrict rec,
+                                     double reach, double* __restrict xi, std::uint32_t* __restrict touching,
+                                     PairBatch& b) {
+    const __m512d reach2 = _mm512_set1_pd(reach * reach), zero = _mm512_setzero_pd();
+    const __m256i lanes = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
+    std::size_t c = 0, k = at;
+    while (k < pairs && c + 8 <= PairBatch::capacity) {
+        const std::size_t here = pairs - k < 8 ? pairs - k : 8;
+        const __mmask8 valid = static_cast<__mmask8>((1u << here) - 1);
+        const __m512d d2 = squared_separations(rec, first + k, second + k, here);
+        const __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, d2, reach2, _CMP_NGE_UQ);  // !(d2 >= reach^2)
+        store_kept(touching + c, keep, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes));
+        store_kept(b.i + c, keep, _mm256_maskz_loadu_epi32(valid, first + k));
+        store_kept(b.j + c, keep, _mm256_maskz_loadu_epi32(valid, second + k));
+        _mm512_storeu_pd(b.xi + c, _mm512_maskz_compress_pd(keep, _mm512_maskz_loadu_pd(valid, xi + k)));
+        _mm512_mask_storeu_pd(xi + k, static_cast<__mmask8>(valid & ~keep), zero);  // contacts that ended
+        c += static_cast<std::size_t>(__builtin_popcount(keep));
+        k += here;
+    }
+    at = k;
+    const __m512i flip = _mm512_set_epi64(0, INT64_MIN, INT64_MIN, 0, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN);
+    double* const out[8] = {b.dx, b.dy, b.dvxp, b.dvyp, b.spinp, b.dvxh, b.dvyh, b.spinh};
+    for (std::size_t q = 0; q < c; q += 8) {  // whole blocks: the capacity is a multiple of 8
+        const std::size_t here = c - q < 8 ? c - q : 8;
+        __m512d a[8];
+        for (std::size_t l = 0; l < 8; ++l) {
+            a[l] = zero;
+            if (l < here) a[l] = contact_inputs(rec, b.i[q + l], b.j[q + l], flip);
+        }
+        transpose8(a);
+        for (int f = 0; f < 8; ++f) _mm512_store_pd(out[f] + q, a[f]);
+    }
     return c;
 }
 
@@ -189,8 +246,8 @@ void ContactRecords::gather(std::size_t c, const std::uint32_t* touching, const 
 std::size_t ContactRecords::touch(std::size_t& at, std::size_t pairs, const std::uint32_t* first,
                                   const std::uint32_t* second, double reach, bool friction, double* xi,
                                   std::uint32_t* touching, PairBatch& b) const {
-    return friction ? touch_wide<true>(at, pairs, first, second, records_, reach, xi, touching, b)
-                    : touch_wide<false>(at, pairs, first, second, records_, reach, xi, touching, b);
+    return friction ? touch_friction(at, pairs, first, second, records_, reach, xi, touching, b)
+                    : touch_frictionless(at, pairs, first, second, records_, reach, touching, b);
 }
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
