@@ -558,8 +558,9 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     const CoulombLaw ratios{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // scaled per law
     const double xi_dt = xi_dt_;
     double largest = worst;
-    auto add = [&](std::size_t q, const PairOut& o) {
-        const std::uint32_t p = touching[q], i = first[p], j = second[p];
+    // Contact p of the list, between disks i and j (with friction, p gives
+    // its spring).
+    auto add = [&](std::uint32_t p, std::uint32_t i, std::uint32_t j, const PairOut& o) {
         if (o.delta >= view.pair_limit(i, j)) report_overlap(i, j, o.delta);  // >=: coinciding centres have no normal
         if constexpr (Friction) {
             xi[p] = o.xi;
@@ -573,14 +574,16 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         largest = o.delta > largest ? o.delta : largest;
     };
 
-    // The batched law over contacts q0 .. q0 + c - 1, whose inputs are in
-    // the batch, and their forces added.
+    // The batched law over contacts q0 .. q0 + c - 1, whose inputs and
+    // disks are in the batch, and their forces added. The disks from the
+    // batch, not through touching and the list: two loads fewer, which
+    // waited on each other (docs/performance.md, session 11).
     PairIn common{};  // the reach and law of every pair, unless each has its own
     if constexpr (!S::per_pair) common.reach = view.reach(0, 0), common.law = view.pair(0, 0);
     auto law_and_add = [&](std::size_t q0, std::size_t c) {
         PairBatch& b = *batch_;
         pair_contacts<Friction, S::per_pair>(c, b, common, ratios, xi_dt);
-        for (std::size_t q = 0; q < c; ++q) add(q0 + q, b.out<Friction>(q));
+        for (std::size_t q = 0; q < c; ++q) add(Friction ? touching[q0 + q] : 0, b.i[q], b.j[q], b.out<Friction>(q));
     };
     // Per-disk records where the CPU has AVX-512 (dem/records.hpp), for
     // what reads them: the one pass below, or with friction the gathering.
@@ -646,12 +649,16 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
                 records_.gather(c, touching + q0, first, second, xi, b);
                 if constexpr (S::per_pair)
                     for (std::size_t q = 0; q < c; ++q) {
-                        const std::uint32_t p = touching[q0 + q], i = first[p], j = second[p];
+                        const std::uint32_t i = b.i[q], j = b.j[q];
                         const NormalLaw law = view.pair(i, j);
                         b.reach[q] = view.reach(i, j), b.k[q] = law.k, b.eta[q] = law.eta;
                     }
             } else {
-                for (std::size_t q = 0; q < c; ++q) b.put<Friction, S::per_pair>(q, gather(q0 + q));
+                for (std::size_t q = 0; q < c; ++q) {
+                    const std::uint32_t p = touching[q0 + q];
+                    b.i[q] = first[p], b.j[q] = second[p];
+                    b.put<Friction, S::per_pair>(q, gather(q0 + q));
+                }
             }
             law_and_add(q0, c);
         }
@@ -664,7 +671,8 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         const double* __restrict dist = contact_dist_.data();
         const double* __restrict inv = contact_inv_.data();
         for (std::size_t q = 0; q < m; ++q)
-            add(q, pair_contact<Friction>(gather(q), Separation{dist[q], inv[q]}, ratios, xi_dt));
+            add(touching[q], first[touching[q]], second[touching[q]],
+                pair_contact<Friction>(gather(q), Separation{dist[q], inv[q]}, ratios, xi_dt));
     }
     worst = largest;
 }

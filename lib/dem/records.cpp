@@ -91,27 +91,33 @@ VT_AVX512 inline __m512d contact_inputs(const double* __restrict rec, std::uint3
     return _mm512_add_pd(_mm512_load_pd(rec + 8 * j), minus_i);
 }
 
-// Eight contacts, transposed, are a block of the batch's arrays; a last
-// block of fewer is filled with zeros.
+// The eight inputs of the batch's contacts 0 .. c-1, whose disks are in
+// b.i and b.j: eight contacts, transposed, are a block of the batch's
+// arrays, stored whole and aligned; a last block of fewer is filled with
+// zeros.
+VT_AVX512 void contact_blocks(std::size_t c, const double* __restrict rec, PairBatch& b) {
+    const __m512i flip = _mm512_set_epi64(0, INT64_MIN, INT64_MIN, 0, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN);
+    double* const out[8] = {b.dx, b.dy, b.dvxp, b.dvyp, b.spinp, b.dvxh, b.dvyh, b.spinh};
+    for (std::size_t q = 0; q < c; q += 8) {  // whole blocks: the capacity is a multiple of 8
+        const std::size_t here = c - q < 8 ? c - q : 8;
+        __m512d a[8];
+        for (std::size_t l = 0; l < 8; ++l) {
+            a[l] = _mm512_setzero_pd();
+            if (l < here) a[l] = contact_inputs(rec, b.i[q + l], b.j[q + l], flip);
+        }
+        transpose8(a);
+        for (int f = 0; f < 8; ++f) _mm512_store_pd(out[f] + q, a[f]);
+    }
+}
+
 VT_AVX512 void gather_wide(std::size_t c, const std::uint32_t* __restrict touching,
                            const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
                            const double* __restrict rec, const double* __restrict xi, PairBatch& b) {
-    const __m512i flip = _mm512_set_epi64(0, INT64_MIN, INT64_MIN, 0, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN);
-    double* const out[8] = {b.dx, b.dy, b.dvxp, b.dvyp, b.spinp, b.dvxh, b.dvyh, b.spinh};
-    for (std::size_t q = 0; q < c; q += 8) {
-        __m512d a[8];
-        const std::size_t here = c - q < 8 ? c - q : 8;
-        for (std::size_t l = 0; l < 8; ++l) {
-            a[l] = _mm512_setzero_pd();
-            if (l < here) {
-                const std::uint32_t p = touching[q + l];
-                b.xi[q + l] = xi[p];
-                a[l] = contact_inputs(rec, first[p], second[p], flip);
-            }
-        }
-        transpose8(a);
-        for (int f = 0; f < 8; ++f) _mm512_storeu_pd(out[f] + q, a[f]);
+    for (std::size_t q = 0; q < c; ++q) {
+        const std::uint32_t p = touching[q];
+        b.i[q] = first[p], b.j[q] = second[p], b.xi[q] = xi[p];
     }
+    contact_blocks(c, rec, b);
 }
 
 // The lanes of a 128-bit vector into a 512-bit one at position L (AVX-512
@@ -148,12 +154,11 @@ VT_AVX512 inline void store_kept(std::uint32_t* to, __mmask8 keep, __m256i v) {
 // ContactRecords::touch() without friction, eight listed pairs at a time:
 // x_j - x_i by one 256-bit subtraction a pair (the records' first half),
 // pairs l and l + 4 in one vector for transpose4(), the touching lanes
-// compressed into the batch.
+// compressed into the batch with their disks.
 VT_AVX512 std::size_t touch_frictionless(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
                                          const std::uint32_t* __restrict second, const double* __restrict rec,
-                                         double reach, std::uint32_t* __restrict touching, PairBatch& b) {
+                                         double reach, PairBatch& b) {
     const __m512d reach2 = _mm512_set1_pd(reach * reach);
-    const __m256i lanes = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
     double* const out[4] = {b.dx, b.dy, b.dvxp, b.dvyp};
     std::size_t c = 0, k = at;
     while (k < pairs && c + 8 <= PairBatch::capacity) {
@@ -171,7 +176,8 @@ VT_AVX512 std::size_t touch_frictionless(std::size_t& at, std::size_t pairs, con
         const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(a[0], a[0]), _mm512_mul_pd(a[1], a[1]));
         const __mmask8 keep = _mm512_mask_cmp_pd_mask(valid, d2, reach2, _CMP_NGE_UQ);  // !(d2 >= reach^2)
         for (int f = 0; f < 4; ++f) _mm512_storeu_pd(out[f] + c, _mm512_maskz_compress_pd(keep, a[f]));
-        store_kept(touching + c, keep, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lanes));
+        store_kept(b.i + c, keep, _mm256_maskz_loadu_epi32(valid, first + k));
+        store_kept(b.j + c, keep, _mm256_maskz_loadu_epi32(valid, second + k));
         c += static_cast<std::size_t>(__builtin_popcount(keep));
         k += here;
     }
@@ -182,10 +188,9 @@ VT_AVX512 std::size_t touch_frictionless(std::size_t& at, std::size_t pairs, con
 // ContactRecords::touch() with friction, in two passes. First the test,
 // eight listed pairs at a time from the records' (x, y), compressing only
 // the touching pairs' indices, disks and springs. Then the eight inputs of
-// the contacts, a third of the pairs listed, eight at a time as
-// gather_wide() makes them, stored as whole aligned blocks. Compressing
-// all eight inputs of every listed pair took a quarter more time: a
-// compress is slow on AMD's cores (docs/performance.md, session 11).
+// the contacts, two in five of the pairs listed (contact_blocks()).
+// Compressing all eight inputs of every listed pair took a quarter more
+// time: a compress is slow on AMD's cores (docs/performance.md, session 11).
 VT_AVX512 std::size_t touch_friction(std::size_t& at, std::size_t pairs, const std::uint32_t* __restrict first,
                                      const std::uint32_t* __restrict second, const double* __restrict rec,
                                      double reach, double* __restrict xi, std::uint32_t* __restrict touching,
@@ -207,18 +212,7 @@ VT_AVX512 std::size_t touch_friction(std::size_t& at, std::size_t pairs, const s
         k += here;
     }
     at = k;
-    const __m512i flip = _mm512_set_epi64(0, INT64_MIN, INT64_MIN, 0, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN);
-    double* const out[8] = {b.dx, b.dy, b.dvxp, b.dvyp, b.spinp, b.dvxh, b.dvyh, b.spinh};
-    for (std::size_t q = 0; q < c; q += 8) {  // whole blocks: the capacity is a multiple of 8
-        const std::size_t here = c - q < 8 ? c - q : 8;
-        __m512d a[8];
-        for (std::size_t l = 0; l < 8; ++l) {
-            a[l] = zero;
-            if (l < here) a[l] = contact_inputs(rec, b.i[q + l], b.j[q + l], flip);
-        }
-        transpose8(a);
-        for (int f = 0; f < 8; ++f) _mm512_store_pd(out[f] + q, a[f]);
-    }
+    contact_blocks(c, rec, b);
     return c;
 }
 
@@ -247,7 +241,7 @@ std::size_t ContactRecords::touch(std::size_t& at, std::size_t pairs, const std:
                                   const std::uint32_t* second, double reach, bool friction, double* xi,
                                   std::uint32_t* touching, PairBatch& b) const {
     return friction ? touch_friction(at, pairs, first, second, records_, reach, xi, touching, b)
-                    : touch_frictionless(at, pairs, first, second, records_, reach, touching, b);
+                    : touch_frictionless(at, pairs, first, second, records_, reach, b);
 }
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop

@@ -9,7 +9,7 @@
 // the engine tests and gathers one pair and one quantity at a time. The
 // same bits either way: each input is the same IEEE subtraction or sum (a
 // NaN input gives a NaN, whose sign may differ: it ends the run either
-// way) (docs/performance.md, session 10).
+// way) (docs/performance.md, sessions 10 and 11).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -36,9 +36,10 @@ public:
     // gather() or touch(), after the inputs last changed.
     void build(std::size_t n, const DiskInputs& d, bool friction);
     // Contacts q = 0 .. c-1, the pairs (first[p], second[p]) for p =
-    // touching[q], into the batch: dx dy dvxp dvyp spinp dvxh dvyh spinh as
-    // PairIn defines them (j - i, and for the spins w_i r_i + w_j r_j), and
-    // the spring xi[p]. Writes whole blocks of eight (c <= capacity).
+    // touching[q], into the batch: their disks i and j, dx dy dvxp dvyp
+    // spinp dvxh dvyh spinh as PairIn defines them (j - i, and for the
+    // spins w_i r_i + w_j r_j), and the spring xi[p]. Writes whole blocks
+    // of eight (c <= capacity).
     void gather(std::size_t c, const std::uint32_t* touching, const std::uint32_t* first,
                 const std::uint32_t* second, const double* xi, PairBatch& b) const;
 
@@ -47,11 +48,12 @@ public:
     // time, until the batch is full or the list ends (`at` is left past the
     // pairs tested). Those that touch, !(d2 >= reach^2) with d2 = dx dx +
     // dy dy (a NaN distance counts, as in the engine's touch test), become
-    // the batch's contacts in list order: touching[c] = k, the inputs as
-    // gather() writes them (with friction; without, dx dy dvxp dvyp only),
-    // and with friction the spring xi[k], the springs of pairs apart being
-    // released (set to 0). Returns the number of contacts. touching needs 8
-    // entries of room past the last contact.
+    // the batch's contacts in list order: their disks and inputs as
+    // gather() writes them (without friction, dx dy dvxp dvyp only), and
+    // with friction touching[c] = k and the spring xi[k], the springs of
+    // pairs apart being released (set to 0); without, touching and xi are
+    // not used. Returns the number of contacts. touching needs 8 entries of
+    // room past the last contact.
     std::size_t touch(std::size_t& at, std::size_t pairs, const std::uint32_t* first, const std::uint32_t* second,
                       double reach, bool friction, double* xi, std::uint32_t* touching, PairBatch& b) const;
 

@@ -181,6 +181,7 @@ TEST_CASE("pair law: contact records gather the inputs one quantity at a time wo
                 const std::uint32_t p = touching[q], i = first[p], j = second[p];
                 auto minus = [&](std::size_t a) { return v[a][j] - v[a][i]; };
                 auto spin = [&](std::size_t a) { return v[a][i] * v[8][i] + v[a][j] * v[8][j]; };
+                differ += (b.i[q] != i) + (b.j[q] != j);
                 differ += !same_bits(b.dx[q], minus(0)) + !same_bits(b.dy[q], minus(1)) +
                           !same_bits(b.dvxp[q], minus(2)) + !same_bits(b.dvyp[q], minus(3)) +
                           !same_bits(b.spinp[q], spin(4)) + !same_bits(b.dvxh[q], minus(5)) +
@@ -194,9 +195,10 @@ TEST_CASE("pair law: contact records gather the inputs one quantity at a time wo
 }
 
 TEST_CASE("pair law: contact records test and gather the listed pairs as the engine's touch test does", "[dem][pair_law]") {
-    // ContactRecords::touch(): the touch test and the gathering in one pass.
+    // ContactRecords::touch(): the touch test and the gathering.
     // The contacts must be the listed pairs with !(d2 >= reach^2), in list
-    // order, NaN distances included, their inputs PairIn's to the bit, and
+    // order, NaN distances included, their disks and inputs PairIn's to the
+    // bit (with friction their places in the list too), and
     // with friction the springs of the contacts carried and those of the
     // pairs apart released; over lists whose length leaves every remainder
     // of a block of eight and fills several batches.
@@ -238,11 +240,17 @@ TEST_CASE("pair law: contact records test and gather the listed pairs as the eng
                 const std::size_t c = records.touch(k, pairs, first.data(), second.data(), reach, friction, xi.data(),
                                                     touching.data() + got, b);
                 for (std::size_t q = 0; q < c; ++q) {
-                    const std::uint32_t p = touching[got + q], i = first[p], j = second[p];
+                    // The contact's disks from the batch; with friction its
+                    // place in the list too (for the spring).
+                    if (got + q >= want.size()) {
+                        ++differ;
+                        continue;
+                    }
+                    const std::uint32_t p = want[got + q], i = b.i[q], j = b.j[q];
+                    differ += i != first[p] || j != second[p] || (friction && touching[got + q] != p);
                     auto minus = [&](std::size_t a) { return v[a][j] - v[a][i]; };
                     auto spin = [&](std::size_t a) { return v[a][i] * v[8][i] + v[a][j] * v[8][j]; };
                     auto same = friction ? same_or_both_nan : same_bits;
-                    differ += got + q >= want.size() || p != want[got + q];
                     differ += !same(b.dx[q], minus(0)) + !same(b.dy[q], minus(1)) + !same(b.dvxp[q], minus(2)) +
                               !same(b.dvyp[q], minus(3));
                     if (friction)
