@@ -170,7 +170,7 @@ Engine::Engine(const Scene& scene, std::vector<ForceCell> forced)
     : scene_(scene),
       n_(static_cast<std::size_t>(scene.particles())),
       forced_(std::move(forced)),
-      batch_(scene.friction() || ContactRecords::available() ? new PairBatch : nullptr),
+      batch_(scene.friction() || ContactRecords::available() ? new PairBatch() : nullptr),
       use_records_(ContactRecords::available()) {
     for (auto* v : {&s_.x, &s_.y, &s_.vx, &s_.vy, &s_.ax, &s_.ay, &vpx_, &vpy_}) v->assign(n_, 0);
     if (scene_.friction())

@@ -137,15 +137,22 @@ struct alignas(64) PairBatch {
 
 // pair_contact() over the first m contacts of a batch, contact by contact
 // with nothing carried from one to the next, so that GCC vectorises it.
-// Compiled for AVX2 too, chosen at run time (clones.hpp); no FMA, so the
-// bits are those of the scalar evaluation.
+// Whole blocks of eight, the last one's lanes past m included: the loop is
+// then its vector body alone, where a scalar remainder of up to seven
+// contacts in every batch took a fifth of the law's time (docs/
+// performance.md, session 11). Those lanes hold whatever the batch held
+// (zeros from ContactRecords; a batch must be value-initialised) and what
+// they give is not read. Compiled for AVX2 too, chosen at run time
+// (clones.hpp); no FMA, so the bits are those of the scalar evaluation.
 template <bool Friction, bool PerPair>
 VT_CLONES void pair_contacts(std::size_t m, PairBatch& b, const PairIn& common, const CoulombLaw& ratios,
                              double xi_dt) {
+    static_assert(PairBatch::capacity % 8 == 0, "whole blocks of eight");
     const PairIn c = common;
     const CoulombLaw rs = ratios;
-    for (std::size_t q = 0; q < m; ++q)
-        b.put<Friction>(q, pair_contact<Friction>(b.in<Friction, PerPair>(q, c), rs, xi_dt));
+    for (std::size_t q0 = 0; q0 < m; q0 += 8)
+        for (std::size_t q = q0; q < q0 + 8; ++q)
+            b.put<Friction>(q, pair_contact<Friction>(b.in<Friction, PerPair>(q, c), rs, xi_dt));
 }
 
 }  // namespace vt

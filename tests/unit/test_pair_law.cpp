@@ -50,7 +50,7 @@ void check_batch(std::size_t m, std::uint64_t seed) {
     common.reach = 1;
     common.law = {3000, 6};
     std::vector<vt::PairIn> in(m);
-    vt::PairBatch batch;
+    vt::PairBatch batch{};  // value-initialised, as pair_contacts() asks
     for (std::size_t q = 0; q < m; ++q) {
         in[q] = random_contact(rng);
         if (!PerPair) in[q].reach = common.reach, in[q].law = common.law;
@@ -174,7 +174,7 @@ TEST_CASE("pair law: contact records gather the inputs one quantity at a time wo
                 xi[p] = 0.01 * (rng.uniform() - 0.5);
             }
             for (std::size_t q = 0; q < c; ++q) touching[q] = static_cast<std::uint32_t>(2 * q + rng.below(2));
-            vt::PairBatch b;
+            vt::PairBatch b{};
             records.gather(c, touching.data(), first.data(), second.data(), xi.data(), b);
             std::size_t differ = 0;
             for (std::size_t q = 0; q < c; ++q) {
@@ -235,7 +235,7 @@ TEST_CASE("pair law: contact records test and gather the listed pairs as the eng
                 if (!(dx * dx + dy * dy >= reach * reach)) want.push_back(static_cast<std::uint32_t>(k));
             }
             std::size_t got = 0, differ = 0, batches = 0;
-            vt::PairBatch b;
+            vt::PairBatch b{};
             for (std::size_t k = 0; k < pairs; ++batches) {
                 const std::size_t c = records.touch(k, pairs, first.data(), second.data(), reach, friction, xi.data(),
                                                     touching.data() + got, b);
