@@ -27,7 +27,8 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     // generous skin so that the step loop does not allocate.
     // The sorted positions, each column followed by a sentinel (y = +inf)
     // that ends every sweep of it without a bounds check.
-    // And 8 entries more, which the wide window may read (sweep.hpp).
+    // And 8 entries more, which the wide window (sweep.hpp) and the start
+    // of the window against the next column (add_pairs) may read.
     xs_.assign(n + columns_ + 8, 0);
     ys_.assign(n + columns_ + 8, 0);
     hs_.assign(n + columns_ + 8, 0);
@@ -115,11 +116,24 @@ void Neighbours::add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::
     // it, in the right column, the start of the window only moves up as the
     // disks do (lo): it is placed at twice the widest, further than any
     // pair's reach.
+    //
+    // The start moves up eight candidates at a time, by the run of those
+    // below it: usually none or one, so that the loop's exit rarely
+    // mispredicts, where one candidate at a time it did at every disk
+    // (6 % of a build, docs/performance.md, session 11). The sentinel ends
+    // the run; the lanes past it, the next column's or the padding, are
+    // read but not counted.
     std::size_t lo = b0, m = swept_;
     for (std::size_t a = a0; a < a1; ++a) {
         const double yi = ys[a], hi = c.hs[a];
         if (!same)
-            while (ys[lo] < yi - 2 * widest) ++lo;  // the sentinel stops it
+            for (const double below = yi - 2 * widest;;) {
+                unsigned run = 0;
+                for (unsigned l = 0; l < 8; ++l) run |= unsigned{ys[lo + l] < below} << l;
+                const unsigned step = static_cast<unsigned>(__builtin_ctz(~run));  // the leading lanes below
+                lo += step;
+                if (step < 8) break;
+            }
         const std::size_t b = same ? a + 1 : lo;
         // Room for every candidate and a block (sweep.hpp), so that the
         // window need not check. The pair goes in as found; sort_pairs
