@@ -130,7 +130,7 @@ VT_CLONES bool kick_drift_predict(
     std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
     double* __restrict vy, const double* __restrict ax, const double* __restrict ay, double* __restrict px,
     double* __restrict py, const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
-    double moved = 0;
+    std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
         if constexpr (Kicks == 2) vx[k] += h * ax[k];
         vx[k] += h * ax[k];
@@ -140,9 +140,9 @@ VT_CLONES bool kick_drift_predict(
         vy[k] += h * ay[k];
         y[k] += dt * vy[k];
         py[k] = vy[k] + h * ay[k];
-        moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
+        moved |= Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
     }
-    return moved > 0;
+    return moved != 0;
 }
 template <int Kicks>
 VT_CLONES void kick_predict(std::size_t n, double h, double* __restrict v, const double* __restrict a,
@@ -402,17 +402,18 @@ void Engine::check_state() const {
     const double yb = bottom();
     const double escape = escape_height_diameters * 2 * max_radius_;
     // The common case, every disk finite and in the vessel, in one sweep that
-    // GCC vectorises (v - v is 0 for a finite v, NaN otherwise); the disks
-    // are looked at one by one only when some disk fails.
+    // GCC vectorises (v - v is 0 for a finite v, NaN otherwise; an OR of
+    // flags, Neighbours::displaced); the disks are looked at one by one only
+    // when some disk fails.
     const double ceiling = std::isnan(scene_.lid) ? escape : INFINITY;
     const double* __restrict x = s_.x.data();
     const double* __restrict y = s_.y.data();
     const double* __restrict vx = s_.vx.data();
     const double* __restrict vy = s_.vy.data();
-    double suspects = 0;
+    std::uint64_t suspects = 0;
     for (std::size_t k = 0; k < n_; ++k) {
         const double finite = (x[k] - x[k]) + (y[k] - y[k]) + (vx[k] - vx[k]) + (vy[k] - vy[k]);
-        suspects += finite == 0 && !(y[k] - yb > ceiling) ? 0.0 : 1.0;
+        suspects |= std::uint64_t{!(finite == 0 && !(y[k] - yb > ceiling))};
     }
     if (suspects == 0) return;
     for (std::size_t k = 0; k < n_; ++k) {

@@ -54,18 +54,18 @@ namespace {
 // so that it needs no alias check.
 bool some_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
                 const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
-    double moved = 0;
-    for (std::size_t k = 0; k < n; ++k) moved += Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
-    return moved > 0;
+    std::uint64_t moved = 0;
+    for (std::size_t k = 0; k < n; ++k) moved |= Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
+    return moved != 0;
 }
 
 // The first disk with a non-finite coordinate, or all_finite. x - x is 0
-// for a finite x and NaN otherwise, so one sum over the disks, which GCC
-// vectorises, answers for them all; only a bed that has blown up is looked
-// at disk by disk.
+// for a finite x and NaN otherwise, so one OR over the disks, which GCC
+// vectorises (Neighbours::displaced), answers for them all; only a bed
+// that has blown up is looked at disk by disk.
 std::size_t first_non_finite(std::size_t n, const double* __restrict x, const double* __restrict y) {
-    double bad = 0;
-    for (std::size_t k = 0; k < n; ++k) bad += (x[k] - x[k]) + (y[k] - y[k]) == 0 ? 0.0 : 1.0;
+    std::uint64_t bad = 0;
+    for (std::size_t k = 0; k < n; ++k) bad |= std::uint64_t{!((x[k] - x[k]) + (y[k] - y[k]) == 0)};
     if (bad == 0) return Neighbours::all_finite;
     for (std::size_t k = 0; k < n; ++k)
         if (!std::isfinite(x[k]) || !std::isfinite(y[k])) return k;
