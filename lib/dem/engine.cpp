@@ -60,16 +60,6 @@ namespace {
 
 // Disks further than this above the bottom (no lid) have left the vessel.
 constexpr double escape_height_diameters = 1000;
-// The neighbour list's skins (neighbours.hpp): each disk's is a floor plus
-// the distance it covers in a horizon of steps at its speed at the build,
-// capped; the floor covers disks at rest that are set moving. The cap sets
-// the columns' width and how far the bottom may move between builds
-// (find_near_walls). Measured in the paper's scene (docs/performance.md):
-// a build every ~11 steps instead of ~6 with one skin of 0.25 d for all, the
-// list as long.
-constexpr double default_skin_floor_diameters = 0.05;
-constexpr double default_skin_horizon_steps = 10;
-constexpr double skin_cap_diameters = 0.5;
 
 // The external force of each disk's cell (probe), from `table`: (fx, fy)
 // of 0-based cell c at 2 (c + 1), and a zero force at 0 for a disk outside
