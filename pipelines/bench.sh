@@ -239,27 +239,33 @@ fig_pipe() {
 # run after 2 time units of landing is the difference of two runs (with and
 # without the timed part), so neither start-up nor landing counts.
 fig_scaling() {
-    local n0 w0 ell n w steps sets first="" last="" ns t_full t_base r best
+    local n0 w0 ell n w steps sets first="" last="" t_full t_base r k
+    local -a best
     n0=$(key particles.count) w0=$(key vessel.width) ell=$(key cells.ell)
-    for n in "${sizes[@]}"; do
-        w=$(awk -v n="$n" -v n0="$n0" -v w0="$w0" 'BEGIN { printf "%.17g\n", w0 * n / n0 }')
-        sets=(--set "particles.count=$n" --set "vessel.width=$w"
-              --set "cells.nx=$(awk -v w="$w" -v l="$ell" 'BEGIN { printf "%d\n", w / l + 0.5 }')")
-        steps=$(awk -v work="$scaling_work" -v n="$n" 'BEGIN { printf "%d\n", work / n }')
-        best=""
-        for ((r = 1; r <= repeat; r++)); do
+    # The passes go round the sizes, so that a slow spell of the machine
+    # (its speed drifts by 10-30 % within minutes) falls on every size's
+    # passes alike rather than on all of one size's.
+    for ((r = 1; r <= repeat; r++)); do
+        for k in "${!sizes[@]}"; do
+            n=${sizes[k]}
+            w=$(awk -v n="$n" -v n0="$n0" -v w0="$w0" 'BEGIN { printf "%.17g\n", w0 * n / n0 }')
+            sets=(--set "particles.count=$n" --set "vessel.width=$w"
+                  --set "cells.nx=$(awk -v w="$w" -v l="$ell" 'BEGIN { printf "%d\n", w / l + 0.5 }')")
+            steps=$(awk -v work="$scaling_work" -v n="$n" 'BEGIN { printf "%d\n", work / n }')
             seconds on "$cpu" "$bin/dem" --no-progress "${sets[@]}" --equilibrate 2 --duration "$(duration_of "$steps")" \
                 "$scene" > /dev/null 2> "$out/logs/scaling-$n.log"
             t_full=$elapsed
             seconds on "$cpu" "$bin/dem" --no-progress "${sets[@]}" --equilibrate 2 --duration "$dt" \
                 "$scene" > /dev/null 2>> "$out/logs/scaling-$n.log"
             t_base=$elapsed
-            best="$best $(awk -v a="$t_full" -v b="$t_base" -v s="$steps" -v n="$n" 'BEGIN { print 1e9 * (a - b) / (s * n) }')"
+            best[k]="${best[k]:-} $(awk -v a="$t_full" -v b="$t_base" -v s="$steps" -v n="$n" 'BEGIN { print 1e9 * (a - b) / (s * n) }')"
         done
-        ns=$(min <<< "$best")
-        record "scaling-$n" "$ns" ns/particle-step -
-        [[ -n $first ]] || first=$ns
-        last=$ns
+    done
+    for k in "${!sizes[@]}"; do
+        n=${sizes[k]}
+        record "scaling-$n" "$(min <<< "${best[k]}")" ns/particle-step -
+        [[ -n $first ]] || first=$(min <<< "${best[k]}")
+        last=$(min <<< "${best[k]}")
     done
     # Flat: O(N) within +-25 % from the smallest to the largest bed.
     record "scaling-${sizes[-1]}/${sizes[0]}" "$(ratio "$last" "$first")" ratio "0.75 .. 1.25"
