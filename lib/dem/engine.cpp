@@ -661,9 +661,10 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         separations(m, d2s, contact_dist_.data(), contact_inv_.data());
         const double* __restrict dist = contact_dist_.data();
         const double* __restrict inv = contact_inv_.data();
-        for (std::size_t q = 0; q < m; ++q)
-            add(touching[q], first[touching[q]], second[touching[q]],
-                pair_contact<Friction>(gather(q), Separation{dist[q], inv[q]}, ratios, xi_dt));
+        for (std::size_t q = 0; q < m; ++q) {
+            const std::uint32_t p = touching[q];
+            add(p, first[p], second[p], pair_contact<Friction>(gather(q), Separation{dist[q], inv[q]}, ratios, xi_dt));
+        }
     }
     worst = largest;
 }

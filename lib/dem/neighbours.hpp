@@ -54,9 +54,9 @@ public:
     // 1 if a disk displaced by (dx, dy) since the last build asks for a
     // rebuild, its trigger2() being limit2, else 0: an integer of the
     // doubles' width, whose OR over the disks GCC vectorises freely (a sum
-    // of doubles it must add lane by lane, in order: a chain of additions
-    // that took two thirds of the integrator's sweep, docs/performance.md,
-    // session 11). `!(d2 <= limit2)`: a NaN position counts too and forces
+    // of doubles it must add lane by lane, in order: a chain of dependent
+    // additions in the integrator's sweep, docs/performance.md, session
+    // 11). `!(d2 <= limit2)`: a NaN position counts too and forces
     // the build that reports it (a running max would drop the NaN).
     static std::uint64_t displaced(double dx, double dy, double limit2) { return !(dx * dx + dy * dy <= limit2); }
     const double* x0() const { return x0_.data(); }  // positions at the last build

@@ -105,7 +105,8 @@ struct alignas(64) PairBatch {
     double dx[capacity], dy[capacity], dvxp[capacity], dvyp[capacity], spinp[capacity], dvxh[capacity],
         dvyh[capacity], spinh[capacity], xi[capacity], reach[capacity], k[capacity], eta[capacity],
         delta[capacity], fx[capacity], fy[capacity], ft[capacity];
-    // The contacts' disks, i and j (ContactRecords::touch, with friction).
+    // The contacts' disks i and j, which every path that fills the batch
+    // writes and the adding reads (Engine::pair_forces).
     std::uint32_t i[capacity], j[capacity];
     template <bool Friction, bool PerPair>
     void put(std::size_t q, const PairIn& c) {

@@ -110,6 +110,8 @@ VT_AVX512 void contact_blocks(std::size_t c, const double* __restrict rec, PairB
     }
 }
 
+// ContactRecords::gather(): the contacts' disks and springs through
+// touching and the list, then their inputs.
 VT_AVX512 void gather_wide(std::size_t c, const std::uint32_t* __restrict touching,
                            const std::uint32_t* __restrict first, const std::uint32_t* __restrict second,
                            const double* __restrict rec, const double* __restrict xi, PairBatch& b) {
