@@ -25,3 +25,16 @@
 #define VT_CLONES
 #define VT_VECTOR_CLONES
 #endif
+
+// The hand-written AVX-512 paths beside the clones (the neighbour list's
+// wide sweep, the contact records) need AVX-512 F and VL: whether this CPU
+// has them, asked once. Only where those paths are compiled (x86-64, GCC or
+// Clang).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+namespace vt {
+inline bool cpu_has_avx512_vl() {
+    static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+    return has;
+}
+}  // namespace vt
+#endif

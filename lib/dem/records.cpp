@@ -1,5 +1,6 @@
 #include "dem/records.hpp"
 
+#include "clones.hpp"
 #include "dem/pair_law.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -220,10 +221,7 @@ VT_AVX512 std::size_t touch_friction(std::size_t& at, std::size_t pairs, const s
 
 }  // namespace
 
-bool ContactRecords::available() {
-    static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-    return cpu;
-}
+bool ContactRecords::available() { return cpu_has_avx512_vl(); }
 
 void ContactRecords::build(std::size_t n, const DiskInputs& d, bool friction) {
     // Whole blocks of eight records, 64-byte aligned.

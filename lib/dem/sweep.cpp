@@ -1,5 +1,7 @@
 #include "dem/sweep.hpp"
 
+#include "clones.hpp"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #define VT_WIDE_SWEEP 1
@@ -43,10 +45,7 @@ __attribute__((target("avx512f,avx512vl,popcnt"))) std::size_t wide_window(
 
 }  // namespace
 
-SweepWindow wide_sweep_window() {
-    static const bool available = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-    return available ? wide_window : nullptr;
-}
+SweepWindow wide_sweep_window() { return cpu_has_avx512_vl() ? wide_window : nullptr; }
 #else
 SweepWindow wide_sweep_window() { return nullptr; }
 #endif
