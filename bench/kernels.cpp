@@ -4,8 +4,8 @@
 //   touch: the touch test and the gathering of the contact law's inputs
 //     (ContactRecords::touch, where the CPU has AVX-512) over every listed
 //     pair of a state, batch after batch, as Engine::pair_forces runs it;
-//   build: the neighbour-list build (Neighbours::build) with the engine's
-//     default skins.
+//   build: the neighbour-list build (Neighbours::build) with the skins the
+//     engine gives (Engine::list_skins).
 // The states are `snapshots` of the landed bed, `spacing` steps apart (a
 // build's usual interval), visited in turn so that the build's sort starts
 // from the previous state's order as in a run. Each kernel is timed over
@@ -45,14 +45,12 @@ struct Snapshot {
     std::vector<double> x, y, vx, vy, w, skin;
 };
 
-// The states, and each one's skins by the engine's default rule.
-std::vector<Snapshot> snapshots(const vt::Scene& scene, const Settings& st) {
+// The states, each with the skins the engine would build its list with,
+// and the cap the list puts on them (`cap`, a length).
+std::vector<Snapshot> snapshots(const vt::Scene& scene, const Settings& st, double& cap) {
     vt::Engine e(scene);
     e.run(std::llround(st.warmup_time / scene.dt));
-    const double d = 2 * e.radius().front();
-    const double floor = vt::Engine::default_skin_floor_diameters * d,
-                 horizon = vt::Engine::default_skin_horizon_steps * scene.dt,
-                 cap = vt::Engine::skin_cap_diameters * d;
+    cap = e.skin_cap();
     std::vector<Snapshot> out(static_cast<std::size_t>(st.snapshots));
     for (Snapshot& s : out) {
         e.run(st.spacing);
@@ -60,8 +58,7 @@ std::vector<Snapshot> snapshots(const vt::Scene& scene, const Settings& st) {
         s.x = now.x, s.y = now.y, s.vx = now.vx, s.vy = now.vy;
         s.w = scene.friction() ? now.w : std::vector<double>(now.x.size(), 0.0);
         s.skin.resize(now.x.size());
-        for (std::size_t k = 0; k < s.skin.size(); ++k)
-            s.skin[k] = std::min(cap, floor + horizon * std::hypot(now.vx[k], now.vy[k]));
+        e.list_skins(s.skin.data());
     }
     return out;
 }
@@ -81,13 +78,14 @@ void run(const Settings& st, const std::string& command) {
     const vt::Scene scene = vt::load_scene(st.scene, st.overrides);
     if (scene.multi_species)
         throw vt::InputError(st.scene + ": one species only (the one-pass touch test is that case's)");
-    const std::vector<Snapshot> states = snapshots(scene, st);
+    double cap = 0;
+    const std::vector<Snapshot> states = snapshots(scene, st, cap);
     const std::size_t n = states.front().x.size();
     const double d = 2 * scene.species.front().radius(), reach = d;
     const bool friction = scene.friction();
     auto configured = [&] {
         vt::Neighbours nb;
-        nb.configure(n, d, vt::Engine::skin_cap_diameters * d, scene.width, friction);
+        nb.configure(n, d, cap, scene.width, friction);
         return nb;
     };
 

@@ -60,6 +60,16 @@ namespace {
 
 // Disks further than this above the bottom (no lid) have left the vessel.
 constexpr double escape_height_diameters = 1000;
+// The neighbour list's skins (neighbours.hpp): each disk's is a floor plus
+// the distance it covers in a horizon of steps at its speed at the build,
+// capped; the floor covers disks at rest that are set moving. The cap sets
+// the columns' width and how far the bottom may move between builds
+// (find_near_walls). Measured in the paper's scene (docs/performance.md):
+// a build every ~11 steps instead of ~6 with one skin of 0.25 d for all, the
+// list as long.
+constexpr double default_skin_floor_diameters = 0.05;
+constexpr double default_skin_horizon_steps = 10;
+constexpr double skin_cap_diameters = 0.5;
 
 // The external force of each disk's cell (probe), from `table`: (fx, fy)
 // of 0-based cell c at 2 (c + 1), and a zero force at 0 for a disk outside
@@ -305,16 +315,19 @@ void Engine::start_lists() {
     find_near_walls();
 }
 
-std::size_t Engine::build_lists() {
+void Engine::list_skins(double* __restrict skin) const {
     // Each disk's skin from its speed (the half-step velocity, in the step
     // loop): floor + horizon |v|, which Neighbours caps at skin_cap_ (a NaN
     // speed gives a NaN skin, which it makes 0).
     const double* __restrict vx = s_.vx.data();
     const double* __restrict vy = s_.vy.data();
-    double* __restrict skin = skins_.data();
     const double floor = skin_floor_, horizon = skin_horizon_;
     for (std::size_t k = 0; k < n_; ++k) skin[k] = floor + horizon * std::sqrt(vx[k] * vx[k] + vy[k] * vy[k]);
-    return nb_.build(s_.x.data(), s_.y.data(), skin);
+}
+
+std::size_t Engine::build_lists() {
+    list_skins(skins_.data());
+    return nb_.build(s_.x.data(), s_.y.data(), skins_.data());
 }
 
 void Engine::set_skin(double floor_diameters, double horizon_steps) {

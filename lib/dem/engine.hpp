@@ -61,19 +61,17 @@ public:
     void prepare();
 
     // The neighbour list's skins (neighbours.hpp): each disk's is
-    // floor_diameters (of the largest disk) plus the distance it covers at
-    // its speed in horizon_steps steps, at most skin_cap_diameters or the
-    // floor. The floor covers disks at rest that are set moving; the cap
-    // sets the columns' width and how far the bottom may move between
-    // builds (find_near_walls). Measured in the paper's scene
-    // (docs/performance.md): a build every ~11 steps instead of ~6 with one
-    // skin of 0.25 d for all, the list as long.
-    static constexpr double default_skin_floor_diameters = 0.05, default_skin_horizon_steps = 10,
-                            skin_cap_diameters = 0.5;
-    // Other skins, which the trajectory does not depend on: for tests and
-    // benchmarks. Call before the first run(): it drops the tangential
-    // springs of pairs (not of walls).
+    // floor_diameters (of the largest disk; default 0.05) plus the distance
+    // it covers at its speed in horizon_steps steps (default 10), at most
+    // 0.5 diameters or the floor. The trajectory does not depend on them;
+    // for tests and benchmarks. Call before the first run(): it drops the
+    // tangential springs of pairs (not of walls).
     void set_skin(double floor_diameters, double horizon_steps);
+    // The skins a list build now would give disks 0 .. n-1, before the
+    // list caps them at skin_cap() (a length), and that cap (bench-kernels:
+    // lists built as the engine builds them).
+    void list_skins(double* skin) const;
+    double skin_cap() const { return skin_cap_; }
 
     // Advances `steps` steps. Throws RuntimeFailure naming the step and the
     // particle on NaN, an overlap beyond scene.max_overlap, or a disk
