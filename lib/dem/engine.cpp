@@ -525,9 +525,10 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
 // session 4); the frictionless law is too short to pay for the extra passes
 // (the same time, more instructions), so it runs inline, contact by contact.
 // Where the CPU has AVX-512 the touch test and the gathering read a record
-// per disk (dem/records.hpp, session 10): with one species in one pass that
-// fills the batches, with friction and frictionless alike (the law then
-// batched without friction too); with several species the gathering only.
+// per disk (dem/records.hpp, sessions 10 and 11): with one species they
+// fill the batches together (frictionless in one pass, with friction the
+// test and then the contacts' inputs), the law then batched without
+// friction too; with several species the gathering only.
 template <class S, bool Friction>
 void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
                          double& worst) {
@@ -590,13 +591,14 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         for (std::size_t q = 0; q < c; ++q) add(Friction ? touching[q0 + q] : 0, b.i[q], b.j[q], b.out<Friction>(q));
     };
     // Per-disk records where the CPU has AVX-512 (dem/records.hpp), for
-    // what reads them: the one pass below, or with friction the gathering.
+    // what reads them: the touch test and gathering below, or with friction
+    // the gathering.
     const bool by_records = use_records_ && (Friction || !S::per_pair);
     if (by_records) records_.build(n_, {x, y, px, py, wp, vx, vy, w, radius_.data()}, Friction);
 
-    // One reach for every pair: the touch test and the gathering in one
-    // pass through the records, then the law over each batch, with and
-    // without friction.
+    // One reach for every pair: the touch test and the gathering through
+    // the records (ContactRecords::touch), then the law over each batch,
+    // with and without friction.
     if constexpr (!S::per_pair) {
         if (by_records) {
             for (std::size_t k = 0, q0 = 0; k < pairs;) {

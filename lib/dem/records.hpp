@@ -4,8 +4,8 @@
 // half-step velocities and spins times radius, eight doubles in one cache
 // line (frictionless, the first four), so that a pair's inputs are two
 // vector loads and one subtraction instead of up to sixteen loads and eight
-// subtractions, and eight pairs are tested and go into the batch's arrays
-// by one transposition. AVX-512 (F and VL), where the CPU has it; elsewhere
+// subtractions, and eight pairs or contacts at a time are tested or go
+// into the batch's arrays by one transposition. AVX-512 (F and VL), where the CPU has it; elsewhere
 // the engine tests and gathers one pair and one quantity at a time. The
 // same bits either way: each input is the same IEEE subtraction or sum (a
 // NaN input gives a NaN, whose sign may differ: it ends the run either
@@ -43,7 +43,8 @@ public:
     void gather(std::size_t c, const std::uint32_t* touching, const std::uint32_t* first,
                 const std::uint32_t* second, const double* xi, PairBatch& b) const;
 
-    // The touch test and the gathering in one pass, for pairs of one reach:
+    // The touch test and the gathering, for pairs of one reach (without
+    // friction in one pass; with friction the test, then the contacts):
     // the listed pairs (first[k], second[k]) from k = `at` on, eight at a
     // time, until the batch is full or the list ends (`at` is left past the
     // pairs tested). Those that touch, !(d2 >= reach^2) with d2 = dx dx +
