@@ -239,7 +239,7 @@ fig_pipe() {
 # run after 2 time units of landing is the difference of two runs (with and
 # without the timed part), so neither start-up nor landing counts.
 fig_scaling() {
-    local n0 w0 ell n w steps sets first="" last="" t_full t_base r k
+    local n0 w0 ell n w steps sets first="" last="" ns t_full t_base r k
     local -a best
     n0=$(key particles.count) w0=$(key vessel.width) ell=$(key cells.ell)
     # The passes go round the sizes, so that a slow spell of the machine
@@ -262,10 +262,10 @@ fig_scaling() {
         done
     done
     for k in "${!sizes[@]}"; do
-        n=${sizes[k]}
-        record "scaling-$n" "$(min <<< "${best[k]}")" ns/particle-step -
-        [[ -n $first ]] || first=$(min <<< "${best[k]}")
-        last=$(min <<< "${best[k]}")
+        ns=$(min <<< "${best[k]}")
+        record "scaling-${sizes[k]}" "$ns" ns/particle-step -
+        [[ -n $first ]] || first=$ns
+        last=$ns
     done
     # Flat: O(N) within +-25 % from the smallest to the largest bed.
     record "scaling-${sizes[-1]}/${sizes[0]}" "$(ratio "$last" "$first")" ratio "0.75 .. 1.25"
