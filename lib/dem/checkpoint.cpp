@@ -47,6 +47,7 @@ constexpr const char* near_wall_names[4] = {"near_left", "near_right", "near_bot
 }  // namespace
 
 void Engine::save(CheckpointWriter& w) const {
+    require_whole("save()");  // the format holds whole-step velocities
     w.add_int("step", s_.step);
     w.add_double("t", s_.t);
     w.add_double("max_overlap", stats_.max_overlap);
@@ -73,6 +74,7 @@ void Engine::restore(const CheckpointReader& r) {
                 throw InputError(r.path() + ": " + near_wall_names[k] + " is not an ascending list of disks");
     }
     nb_.restore(r);
+    half_kick_owed_ = false;
     check_state();
 }
 

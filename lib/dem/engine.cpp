@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
 
 #include "clones.hpp"
@@ -228,6 +229,7 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 
 void Engine::initialise(std::uint64_t seed) {
     Rng rng(seed);
+    half_kick_owed_ = false;  // every velocity is set anew
     const double d = 2 * max_radius_, spacing = 1.1 * d;
     const std::size_t per_row = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(scene_.width / spacing)));
     if (scene_.width < d) throw InputError(scene_.source + ": the vessel is narrower than a disk");
@@ -262,6 +264,7 @@ void Engine::initialise(std::uint64_t seed) {
 }
 
 void Engine::place(std::size_t k, double x, double y, double vx, double vy, double w) {
+    settle();  // the other disks' velocities at the whole step
     s_.x[k] = x;
     s_.y[k] = y;
     s_.vx[k] = vx;
@@ -289,6 +292,7 @@ double Engine::bottom_velocity() const {
 }
 
 void Engine::prepare() {
+    settle();  // by the accelerations about to be replaced
     if (scene_.friction()) {
         std::fill(s_.xi_left.begin(), s_.xi_left.end(), 0);
         std::fill(s_.xi_right.begin(), s_.xi_right.end(), 0);
@@ -468,10 +472,25 @@ void Engine::dispatch_forces() {
     });
 }
 
-void Engine::run(std::int64_t steps) {
+void Engine::run(std::int64_t steps, Velocities leave) {
     with_variant([this, steps](auto species, auto friction, auto forcing) {
         run_impl<decltype(species), decltype(friction)::value, decltype(forcing)::value>(species, steps);
     });
+    if (leave == Velocities::whole) settle();
+}
+
+void Engine::settle() {
+    if (!half_kick_owed_) return;
+    const double h = scene_.dt / 2;
+    kick(n_, h, s_.vx.data(), s_.ax.data());
+    kick(n_, h, s_.vy.data(), s_.ay.data());
+    if (scene_.friction()) kick(n_, h, s_.w.data(), s_.alpha.data());
+    half_kick_owed_ = false;
+}
+
+void Engine::require_whole(const char* what) const {
+    if (half_kick_owed_)
+        throw std::logic_error(std::string("Engine::") + what + ": the velocities are owed a half kick (settle() first)");
 }
 
 template <class S, bool Friction, bool Forcing>
@@ -482,11 +501,10 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     double *ax = s_.ax.data(), *ay = s_.ay.data(), *px = vpx_.data(), *py = vpy_.data();
     xi_dt_ = dt;
     // Each step closes with a half kick by the new accelerations; it is
-    // merged into the next step's opening kick (kick_drift_predict<2>), and
-    // only the last step's is a sweep of its own, so that between run()
-    // calls the velocities are those at whole steps.
+    // merged into the next step's opening kick (kick_drift_predict<2>). The
+    // last step's is owed (run() pays it, or the next run()'s first step).
     for (std::int64_t step = 0; step < steps; ++step) {
-        const bool first = step == 0;
+        const bool first = step == 0 && !half_kick_owed_;
         const bool moved =
             first ? kick_drift_predict<1>(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2())
                   : kick_drift_predict<2>(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2());
@@ -504,11 +522,7 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
         }
         compute_forces<S, Friction, Forcing>(sp);
     }
-    if (steps > 0) {
-        kick(n, h, vx, ax);
-        kick(n, h, vy, ay);
-        if constexpr (Friction) kick(n, h, s_.w.data(), s_.alpha.data());
-    }
+    if (steps > 0) half_kick_owed_ = true;
     stats_.rebuilds = nb_.builds();
 }
 
@@ -756,6 +770,7 @@ void Engine::compute_forces(const S& sp) {
 void Engine::frame(float* out, bool velocities) const {
     // One loop per layout, each with a constant stride, which GCC vectorises.
     if (velocities) {
+        require_whole("frame() with velocities");
         for (std::size_t k = 0; k < n_; ++k) {
             out[4 * k] = static_cast<float>(s_.x[k]);
             out[4 * k + 1] = static_cast<float>(s_.y[k]);
@@ -771,6 +786,7 @@ void Engine::frame(float* out, bool velocities) const {
 }
 
 double Engine::energy() const {
+    require_whole("energy()");
     double e = 0;
     for (std::size_t k = 0; k < n_; ++k) {
         const double m = 1 / inv_mass_[k];

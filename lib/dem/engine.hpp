@@ -73,10 +73,24 @@ public:
     void list_skins(double* skin) const;
     double skin_cap() const { return skin_cap_; }
 
+    // How run() leaves the velocities and spins. `whole`: at the last
+    // step. `owed`: half a kick short, the last step's closing half kick
+    // (by its new accelerations) left to the next run(), which merges it
+    // into its first step's opening kick as it does between any two steps
+    // (the same operations in the same order: the same bits), or to
+    // settle(). For a caller that reads only positions until then: dem's
+    // frames without velocities, which are one sweep fewer per frame
+    // (docs/performance.md, session 12). While a kick is owed, state(),
+    // energy(), save() and frame() with velocities throw std::logic_error;
+    // place() and prepare() settle first.
+    enum class Velocities { whole, owed };
     // Advances `steps` steps. Throws RuntimeFailure naming the step and the
     // particle on NaN, an overlap beyond scene.max_overlap, or a disk
     // leaving the vessel.
-    void run(std::int64_t steps);
+    void run(std::int64_t steps, Velocities leave = Velocities::whole);
+    // Pays an owed half kick (run()); nothing if none is owed.
+    void settle();
+    bool kick_owed() const { return half_kick_owed_; }
 
     double bottom() const;            // y_b(t)
     double bottom_velocity() const;   // dy_b/dt
@@ -101,7 +115,12 @@ public:
     // turned off (tests: both give the same bits). Returns whether they do.
     bool use_contact_records(bool on);
 
-    const State& state() const { return s_; }
+    const State& state() const {
+        require_whole("state()");
+        return s_;
+    }
+    std::int64_t step() const { return s_.step; }  // whether or not a kick is owed
+    double time() const { return s_.t; }
     const Scene& scene() const { return scene_; }
     const RunStats& stats() const { return stats_; }
     std::size_t listed_pairs() const { return nb_.pairs(); }  // the neighbour list's length (bench-skins)
@@ -129,6 +148,8 @@ private:
     // what Neighbours::build does.
     std::size_t build_lists();
     void move_bottom() const;
+    // Throws std::logic_error naming `what` while a half kick is owed.
+    void require_whole(const char* what) const;
     [[noreturn]] void fail(std::size_t k, const std::string& what) const;
     [[noreturn]] void report_overlap(std::size_t i, std::size_t j, double delta) const;
 
@@ -161,6 +182,7 @@ private:
     ContactRecords records_;
     bool use_records_ = false;
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
+    bool half_kick_owed_ = false;  // run(steps, Velocities::owed)
     // The bottom's position and velocity at time bottom_t_ (move_bottom()).
     mutable double bottom_t_ = NAN, bottom_y_ = 0, bottom_v_ = 0;
     // Disks near the left, right, bottom and lid walls at the last list

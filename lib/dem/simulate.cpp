@@ -142,8 +142,8 @@ StreamPosition resume_engine(const std::string& path, const std::string& tool, c
     engine.restore(ck);
     const long long at = ck.get_int("stream_frames"), bytes = ck.get_int("stream_bytes");
     // Written after frame at - 1, which is step equilibration + (at - 1) sample_every.
-    if (at < 1 || at >= frames || bytes < 0 || engine.state().step != equilibration + (at - 1) * sample_every)
-        throw InputError(path + ": inconsistent checkpoint: step " + std::to_string(engine.state().step) +
+    if (at < 1 || at >= frames || bytes < 0 || engine.step() != equilibration + (at - 1) * sample_every)
+        throw InputError(path + ": inconsistent checkpoint: step " + std::to_string(engine.step()) +
                          " after frame " + std::to_string(at) + " of " + std::to_string(frames));
     return {at, static_cast<std::uint64_t>(bytes)};
 }
@@ -181,16 +181,19 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
         first = at.frames;
         std::fprintf(stderr, "%s: resuming %s after %lld of %lld frames (step %lld)\n", tool.c_str(),
                      req.resume.c_str(), static_cast<long long>(at.frames), static_cast<long long>(frames),
-                     static_cast<long long>(engine.state().step));
+                     static_cast<long long>(engine.step()));
     } else {
         writer.emplace(out, h, !req.text, scene.particles(), fields);
     }
 
     const CheckpointSchedule schedule(req.checkpoint.empty() ? 0 : req.checkpoint_every, sample_dt);
     const std::int64_t stop_frame = req.stop_after ? first_frame_at(*req.stop_after, sample_dt) : frames;
-    const std::int64_t start_step = engine.state().step;
+    const std::int64_t start_step = engine.step();
     const std::int64_t total = equilibration + intervals * scene.sample_every - start_step;  // by this process
     Progress progress(tool, req.progress, total);
+    // Frames of positions only leave each run's last half kick owed to the
+    // next run (Engine::Velocities).
+    const auto leave = req.velocities ? Engine::Velocities::whole : Engine::Velocities::owed;
     // Equilibrate in chunks, for the progress line and to heed a signal.
     // Stopped here, there is no frame to resume from.
     const std::int64_t chunk = std::max<std::int64_t>(scene.sample_every, 100000);
@@ -201,21 +204,22 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
             return false;
         }
         const std::int64_t n = std::min(chunk, equilibration - done);
-        engine.run(n);
+        engine.run(n, leave);
         done += n;
         progress.update(done);
     }
     std::vector<float> buf(static_cast<std::size_t>(scene.particles()) * fields);
     int stopped_by = 0;  // the signal, or -1 for --stop-after
     for (std::int64_t f = first; f < frames; ++f) {
-        if (f > 0) engine.run(scene.sample_every);
+        if (f > 0) engine.run(scene.sample_every, leave);
         engine.frame(buf.data(), req.velocities);
-        writer->write(engine.state().t, engine.bottom(), buf.data());
-        progress.update(engine.state().step - start_step);
+        writer->write(engine.time(), engine.bottom(), buf.data());
+        progress.update(engine.step() - start_step);
         if (f + 1 == frames) break;  // complete: nothing left to checkpoint
         const int sig = stop_signal();
         stopped_by = sig ? sig : f >= stop_frame ? -1 : 0;
         if (!req.checkpoint.empty() && (stopped_by || schedule.due(f))) {
+            engine.settle();
             save_checkpoint(req.checkpoint, tool, h, *writer, engine);
             // The frames so far go to the reader now, so that its checkpoint
             // of the same frame follows closely.
@@ -224,7 +228,7 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
         if (stopped_by) break;
     }
     const double secs = progress.seconds();
-    const std::int64_t steps = engine.state().step - start_step;
+    const std::int64_t steps = engine.step() - start_step;
     std::fprintf(stderr,
                  "%s: %lld steps (%lld equilibration), %lld frames, %.3g s wall, %.3g steps/s, "
                  "largest overlap %.3g diameters, %lld neighbour-list builds\n",

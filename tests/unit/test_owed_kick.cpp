@@ -1,0 +1,120 @@
+// The closing half kick left owed between run() calls (Engine::Velocities):
+// 1. runs that leave it owed, paid by the next run or by settle(), give the
+//    bits of runs that pay it at once, in every variant of the step loop
+//    (friction or not, one species or two, external forces);
+// 2. while it is owed, whatever would read the velocities refuses, and
+//    positions, step and time are there to read;
+// 3. place() and prepare() pay it before they change the state.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "checkpoint.hpp"
+#include "dem/engine.hpp"
+#include "support/dem_scene.hpp"
+
+namespace {
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+// Every array of the state, bit for bit, and the step loop's counters.
+void check_same(const vt::Engine& a, const vt::Engine& b) {
+    const vt::State &sa = a.state(), &sb = b.state();
+    CHECK(sa.step == sb.step);
+    CHECK(sa.t == sb.t);
+    CHECK(same_bits(sa.x, sb.x));
+    CHECK(same_bits(sa.y, sb.y));
+    CHECK(same_bits(sa.vx, sb.vx));
+    CHECK(same_bits(sa.vy, sb.vy));
+    CHECK(same_bits(sa.ax, sb.ax));
+    CHECK(same_bits(sa.ay, sb.ay));
+    CHECK(same_bits(sa.w, sb.w));
+    CHECK(same_bits(sa.alpha, sb.alpha));
+    CHECK(same_bits(sa.xi_bottom, sb.xi_bottom));
+    CHECK(a.stats().rebuilds == b.stats().rebuilds);
+    CHECK(a.stats().max_overlap == b.stats().max_overlap);
+}
+
+}  // namespace
+
+TEST_CASE("owed kick: runs that owe the closing half kick give the bits of runs that pay it", "[dem]") {
+    struct Case {
+        const char* name;
+        vt::Scene scene;
+        std::vector<vt::ForceCell> forced;
+    };
+    const std::vector<Case> cases = {
+        {"frictionless", vt_test::paper_scene("uniform", {"friction.mu=0"}), {}},
+        {"friction", vt_test::paper_scene("uniform"), {}},
+        {"two species", vt_test::paper_scene("segregated"), {}},
+        {"forced", vt_test::paper_scene("uniform"), {{5, 5, 0, 1, 0.5}, {8, 3, 1, 0, 0.4}}},
+    };
+    for (const Case& c : cases) {
+        INFO(c.name);
+        vt::Engine paid(c.scene, c.forced), owed(c.scene, c.forced);
+        // Through the landing and into the shaken bed, in calls of a frame's
+        // length; the owing engine pays now and then, by a run and by settle().
+        for (int call = 0; call < 4000; ++call) {
+            paid.run(2);
+            owed.run(2, call % 1000 == 500 ? vt::Engine::Velocities::whole : vt::Engine::Velocities::owed);
+        }
+        REQUIRE(owed.kick_owed());
+        std::vector<float> fa(2 * paid.size()), fb(2 * owed.size());
+        paid.frame(fa.data(), false);
+        owed.frame(fb.data(), false);  // positions only: no kick needed
+        CHECK(fa == fb);
+        CHECK(owed.step() == paid.state().step);
+        CHECK(owed.time() == paid.state().t);
+        owed.settle();
+        CHECK_FALSE(owed.kick_owed());
+        check_same(paid, owed);
+        // And on from a paid state, the first step with its single opening kick.
+        paid.run(3);
+        owed.run(3, vt::Engine::Velocities::owed);
+        owed.run(0);  // nothing to step: pays what is owed
+        check_same(paid, owed);
+    }
+}
+
+TEST_CASE("owed kick: what reads the velocities refuses while the kick is owed", "[dem]") {
+    vt::Engine e(vt_test::paper_scene("uniform"));
+    e.run(10, vt::Engine::Velocities::owed);
+    REQUIRE(e.kick_owed());
+    std::vector<float> frame(4 * e.size());
+    CHECK_THROWS_AS(e.state(), std::logic_error);
+    CHECK_THROWS_AS(e.energy(), std::logic_error);
+    CHECK_THROWS_AS(e.frame(frame.data(), true), std::logic_error);
+    vt::CheckpointWriter w("dem");
+    CHECK_THROWS_AS(e.save(w), std::logic_error);
+    CHECK_NOTHROW(e.frame(frame.data(), false));
+    CHECK(e.step() == 10);
+    e.settle();
+    CHECK_NOTHROW(e.state());
+    CHECK_NOTHROW(e.energy());
+    CHECK_NOTHROW(e.save(w));
+}
+
+TEST_CASE("owed kick: place() and prepare() pay it first", "[dem]") {
+    for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
+        INFO(mu);
+        const vt::Scene scene = vt_test::paper_scene("uniform", {mu});
+        vt::Engine paid(scene), owed(scene);
+        paid.run(5000);
+        owed.run(5000, vt::Engine::Velocities::owed);
+        // Disk 0 put back where it is, with a new velocity; the others keep theirs.
+        const double x = paid.state().x[0], y = paid.state().y[0];
+        paid.place(0, x, y, 0.25, -0.5, 0.1);
+        owed.place(0, x, y, 0.25, -0.5, 0.1);
+        CHECK_FALSE(owed.kick_owed());
+        check_same(paid, owed);
+        paid.run(100);
+        owed.run(100, vt::Engine::Velocities::owed);
+        paid.prepare();
+        owed.prepare();
+        check_same(paid, owed);
+    }
+}
