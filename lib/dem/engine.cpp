@@ -158,6 +158,21 @@ VT_CLONES void kick(std::size_t n, double h, double* __restrict v, const double*
     for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
 }
 
+// Whether some disk is non-finite or higher than `ceiling` above the
+// bottom yb (Engine::check_state): v - v is 0 for a finite v, NaN
+// otherwise, and the flags an integer OR (Neighbours::displaced), so that
+// the sweep vectorises; compiled for AVX2 and AVX-512 too, as the
+// integrator's sweeps.
+VT_CLONES bool some_suspect(std::size_t n, const double* __restrict x, const double* __restrict y,
+                            const double* __restrict vx, const double* __restrict vy, double yb, double ceiling) {
+    std::uint64_t suspects = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double finite = (x[k] - x[k]) + (y[k] - y[k]) + (vx[k] - vx[k]) + (vy[k] - vy[k]);
+        suspects |= std::uint64_t{!(finite == 0 && !(y[k] - yb > ceiling))};
+    }
+    return suspects != 0;
+}
+
 std::string describe(double v) {
     std::ostringstream s;
     s.precision(6);
@@ -413,16 +428,7 @@ void Engine::check_state() const {
     // flags, Neighbours::displaced); the disks are looked at one by one only
     // when some disk fails.
     const double ceiling = std::isnan(scene_.lid) ? escape : INFINITY;
-    const double* __restrict x = s_.x.data();
-    const double* __restrict y = s_.y.data();
-    const double* __restrict vx = s_.vx.data();
-    const double* __restrict vy = s_.vy.data();
-    std::uint64_t suspects = 0;
-    for (std::size_t k = 0; k < n_; ++k) {
-        const double finite = (x[k] - x[k]) + (y[k] - y[k]) + (vx[k] - vx[k]) + (vy[k] - vy[k]);
-        suspects |= std::uint64_t{!(finite == 0 && !(y[k] - yb > ceiling))};
-    }
-    if (suspects == 0) return;
+    if (!some_suspect(n_, s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(), yb, ceiling)) return;
     for (std::size_t k = 0; k < n_; ++k) {
         const double h = s_.y[k] - yb;
         if (!std::isfinite(s_.x[k]) || !std::isfinite(s_.y[k]) || !std::isfinite(s_.vx[k]) || !std::isfinite(s_.vy[k]))
