@@ -125,11 +125,13 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 // to ask for a rebuild of the neighbour list (Neighbours::displaced).
 // Kicks = 2 gives first the last step's closing half kick, which uses the
 // same accelerations: one sweep where there were two, the same operations
-// in the same order (Engine::run_impl).
+// in the same order (Engine::run_impl). Their last use, until the step's
+// forces are added into the same arrays (compute_forces): the sweep leaves
+// them zero, where a fill of its own cost as much as the zeroing stores.
 template <int Kicks>
 VT_CLONES bool kick_drift_predict(
     std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
-    double* __restrict vy, const double* __restrict ax, const double* __restrict ay, double* __restrict px,
+    double* __restrict vy, double* __restrict ax, double* __restrict ay, double* __restrict px,
     double* __restrict py, const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
     std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -137,21 +139,24 @@ VT_CLONES bool kick_drift_predict(
         vx[k] += h * ax[k];
         x[k] += dt * vx[k];
         px[k] = vx[k] + h * ax[k];
+        ax[k] = 0;
         if constexpr (Kicks == 2) vy[k] += h * ay[k];
         vy[k] += h * ay[k];
         y[k] += dt * vy[k];
         py[k] = vy[k] + h * ay[k];
+        ay[k] = 0;
         moved |= Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
     }
     return moved != 0;
 }
 template <int Kicks>
-VT_CLONES void kick_predict(std::size_t n, double h, double* __restrict v, const double* __restrict a,
+VT_CLONES void kick_predict(std::size_t n, double h, double* __restrict v, double* __restrict a,
                             double* __restrict predicted) {
     for (std::size_t k = 0; k < n; ++k) {
         if constexpr (Kicks == 2) v[k] += h * a[k];
         v[k] += h * a[k];
         predicted[k] = v[k] + h * a[k];
+        a[k] = 0;
     }
 }
 VT_CLONES void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
@@ -320,6 +325,11 @@ void Engine::prepare() {
     check_state();
     start_lists();
     xi_dt_ = 0;  // the initial forces do not advance the springs
+    // compute_forces() adds into the accelerations' arrays, which in the
+    // step loop the integrator's sweep has zeroed.
+    std::fill(s_.ax.begin(), s_.ax.end(), 0);
+    std::fill(s_.ay.begin(), s_.ay.end(), 0);
+    if (scene_.friction()) std::fill(s_.alpha.begin(), s_.alpha.end(), 0);
     dispatch_forces();
 }
 
@@ -722,10 +732,7 @@ void Engine::compute_forces(const S& sp) {
     const CoulombLaw coulomb_pair{scene_.kt_over_k, scene_.etat_over_eta, scene_.mu};  // ratios; scaled per law
     double worst = stats_.max_overlap;
 
-    std::fill(fx, fx + n, 0.0);
-    std::fill(fy, fy + n, 0.0);
-    if constexpr (Friction) std::fill(tq, tq + n, 0.0);
-
+    // fx, fy and tq are zero: the integrator's sweep (or prepare()) left them so.
     pair_forces<S, Friction>(sp, fx, fy, tq, worst);
 
     // Disk-wall contacts, over the disks near each wall at the last list
