@@ -1,6 +1,7 @@
 #include "dem/engine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -176,6 +177,44 @@ VT_CLONES bool some_suspect(std::size_t n, const double* __restrict x, const dou
         suspects |= std::uint64_t{!(finite == 0 && !(y[k] - yb > ceiling))};
     }
     return suspects != 0;
+}
+
+// What a disk's gaps to the walls are computed from (Engine::find_near_walls).
+struct WallGaps {
+    const double *x, *y, *r, *skin;
+    double width, yb, lid, cap;
+};
+// The disks near the left, right, bottom and (Walls = 4) lid walls, into
+// near[0 .. Walls-1], their counts returned; with friction the springs of
+// disks far from a wall released. Every disk is written and kept by
+// advancing the count, and a spring released by a select: whether a disk is
+// near a wall is data-dependent, and a branch on it mispredicts. A function
+// of restrict parameters, so that the counts stay in registers and nothing
+// is reloaded after the springs' stores.
+template <int Walls, bool Friction>
+std::array<std::size_t, 4> near_walls(std::size_t n, const WallGaps& g, std::uint32_t* const* near,
+                                      double* const* xis) {
+    const double* __restrict x = g.x;
+    const double* __restrict y = g.y;
+    const double* __restrict r = g.r;
+    const double* __restrict skin = g.skin;
+    std::uint32_t* __restrict out[4] = {near[0], near[1], near[2], near[3]};
+    double* __restrict xi[4] = {xis[0], xis[1], xis[2], xis[3]};
+    const double width = g.width, yb = g.yb, lid = g.lid, cap = g.cap;
+    std::size_t c0 = 0, c1 = 0, c2 = 0, c3 = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double side = skin[k], moving = skin[k] + cap;
+        const bool near_wall[4] = {!(x[k] - r[k] >= side), !(width - x[k] - r[k] >= side),
+                                   !(y[k] - r[k] - yb >= moving), Walls == 4 && !(yb + lid - y[k] - r[k] >= moving)};
+        const auto k32 = static_cast<std::uint32_t>(k);
+        out[0][c0] = k32, c0 += near_wall[0];
+        out[1][c1] = k32, c1 += near_wall[1];
+        out[2][c2] = k32, c2 += near_wall[2];
+        if constexpr (Walls == 4) out[3][c3] = k32, c3 += near_wall[3];
+        if constexpr (Friction)
+            for (int w = 0; w < Walls; ++w) xi[w][k] = select(near_wall[w], xi[w][k], 0.0);
+    }
+    return {c0, c1, c2, c3};
 }
 
 std::string describe(double v) {
@@ -378,35 +417,18 @@ void Engine::find_near_walls() {
     steps_since_build_ = 0;
     const double yb = bottom(), lid = scene_.lid, cap = skin_cap_;
     const double* skin = nb_.skin();
-    // Every disk is written and kept by advancing the count, and the springs
-    // of disks far from a wall are released by a select: whether a disk is
-    // near a wall is data-dependent, and a branch on it mispredicts.
     std::uint32_t* near[4];
-    std::size_t count[4] = {0, 0, 0, 0};
     for (int w = 0; w < 4; ++w) {
         near_wall_[w].resize(n_);
         near[w] = near_wall_[w].data();
     }
     double* xis[4] = {s_.xi_left.data(), s_.xi_right.data(), s_.xi_bottom.data(), s_.xi_lid.data()};
-    const bool friction = scene_.friction();
+    const WallGaps g{s_.x.data(), s_.y.data(), radius_.data(), skin, scene_.width, yb, lid, cap};
     // Without a lid its list stays empty and its gaps are not computed.
-    auto sweep = [&](auto walls) {
-        for (std::size_t k = 0; k < n_; ++k) {
-            const double r = radius_[k];
-            const double side = skin[k], moving = skin[k] + cap;
-            const double gap[4] = {s_.x[k] - r, scene_.width - s_.x[k] - r, s_.y[k] - r - yb,
-                                   walls == 4 ? yb + lid - s_.y[k] - r : moving};
-            const double margin[4] = {side, side, moving, moving};
-            for (int w = 0; w < walls; ++w) {
-                const bool is_near = !(gap[w] >= margin[w]);
-                near[w][count[w]] = static_cast<std::uint32_t>(k);
-                count[w] += is_near;
-                if (friction) xis[w][k] = select(is_near, xis[w][k], 0.0);
-            }
-        }
-    };
-    if (std::isnan(lid)) sweep(std::integral_constant<int, 3>{});
-    else sweep(std::integral_constant<int, 4>{});
+    std::array<std::size_t, 4> count{};
+    const bool friction = scene_.friction();
+    if (std::isnan(lid)) count = friction ? near_walls<3, true>(n_, g, near, xis) : near_walls<3, false>(n_, g, near, xis);
+    else count = friction ? near_walls<4, true>(n_, g, near, xis) : near_walls<4, false>(n_, g, near, xis);
     for (int w = 0; w < 4; ++w) near_wall_[w].resize(count[w]);
 }
 
