@@ -47,6 +47,7 @@ static std::vector<char> make_stream(long long particles, long long frames) {
             xy[2 * p + 1] = reflect(xy[2 * p + 1] + 0.1f * static_cast<float>(rng.normal()), 13);
         }
     }
+    w.flush();
     std::fclose(out);
     std::vector<char> data(buf, buf + size);
     std::free(buf);

@@ -37,11 +37,9 @@ int main(int argc, char** argv) {
         if (steps < 1) throw vt::InputError("STEPS: expected at least 1, found " + args[1]);
         std::FILE* null = std::fopen("/dev/null", "wb");
         if (!null) throw vt::RuntimeFailure("cannot open /dev/null");
-        // As dem buffers its stdout (vt::buffer_stream_stdout). With stdio's
-        // 4 KiB, a write system call every five frames made this 12 % slower
-        // than dem itself (docs/performance.md, session 10).
-        static char buffer[vt::stream_buffer_bytes];
-        std::setvbuf(null, buffer, _IOFBF, sizeof buffer);
+        // Unbuffered, as dem's stdout (vt::prepare_stream_stdout): the
+        // trajectory writer's blocks go to write(2) as they are.
+        std::setvbuf(null, nullptr, _IONBF, 0);
         // The time step does not depend on friction: STEPS steps are one duration for both.
         const double duration = static_cast<double>(steps) * vt::load_scene(scene_path, {}).dt;
         for (const char* mu : {"0", "0.5"}) {

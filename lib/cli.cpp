@@ -77,9 +77,8 @@ std::string command_line(int argc, char** argv, const std::vector<std::string>& 
 
 bool stderr_is_tty() { return isatty(STDERR_FILENO) != 0; }
 
-void buffer_stream_stdout() {
-    static char buffer[stream_buffer_bytes];
-    std::setvbuf(stdout, buffer, _IOFBF, sizeof buffer);
+void prepare_stream_stdout() {
+    std::setvbuf(stdout, nullptr, _IONBF, 0);
 #ifdef F_SETPIPE_SZ
     struct stat st;
     // Best effort: above /proc/sys/fs/pipe-max-size the call fails and the

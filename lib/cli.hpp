@@ -29,10 +29,13 @@ std::string command_line(int argc, char** argv, const std::vector<std::string>& 
 bool stderr_is_tty();
 
 // For the simulators, which write ~0.4 kB per step (100 disks, a frame every
-// 2 steps), 200 MB/s at full speed: a 1 MiB stdio buffer, and when stdout is a pipe, a 1 MiB pipe (Linux
-// F_SETPIPE_SZ; the default 64 KiB made `dem | cellify` hand over the CPU at
-// every 80 frames: 30 % more wall time than dem alone, 6 % with 1 MiB).
-void buffer_stream_stdout();
-constexpr std::size_t stream_buffer_bytes = 1 << 20;  // that buffer's size
+// 2 steps), 200 MB/s at full speed. stdout unbuffered in stdio: the
+// trajectory writer composes blocks of about a MiB itself (TrajectoryWriter),
+// which stdio then hands to write(2) as they are, where its own buffer would
+// copy them (1 % of dem's time, docs/performance.md, session 12). When
+// stdout is a pipe, a 1 MiB pipe (Linux F_SETPIPE_SZ; the default 64 KiB
+// made `dem | cellify` hand over the CPU at every 80 frames: 30 % more wall
+// time than dem alone, 6 % with 1 MiB).
+void prepare_stream_stdout();
 
 }  // namespace vt

@@ -12,8 +12,7 @@ InputFile::InputFile(const std::string& path, bool large_buffer) : f_(nullptr), 
     if (path == "-") {
         f_ = stdin;
         name_ = "<stdin>";
-        // stdin outlives this object, so its buffer is static, as stdout's
-        // is (buffer_stream_stdout).
+        // stdin outlives this object, so its buffer is static.
         static char stdin_buffer[large];
         if (large_buffer) std::setvbuf(f_, stdin_buffer, _IOFBF, large);
         return;

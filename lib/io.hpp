@@ -13,7 +13,7 @@ class InputFile {
 public:
     // `large_buffer`: read 1 MiB at a time rather than stdio's 4 KiB. The
     // trajectory readers take ~1 kB frames from a pipe that dem fills 1 MiB
-    // at a time (buffer_stream_stdout): with 4 KiB reads cellify spent 0.08
+    // at a time (TrajectoryWriter, prepare_stream_stdout): with 4 KiB reads cellify spent 0.08
     // of its 0.19 CPU seconds in read(2), with 1 MiB 0.02 of 0.10.
     explicit InputFile(const std::string& path, bool large_buffer = false);
     ~InputFile();

@@ -1,5 +1,6 @@
 #include "trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -77,6 +78,9 @@ Header TrajectoryMeta::stream_keys(bool binary, long long particles,
 
 // ---------------------------------------------------------------- writer
 
+// Frames per block: at least one, else about a MiB's worth.
+static constexpr std::size_t block_bytes = 1 << 20;
+
 TrajectoryWriter::TrajectoryWriter(std::FILE* out, const Header& header, bool binary,
                                    long long particles, int fields)
     : TrajectoryWriter(out, binary, particles, fields, StreamPosition{}) {
@@ -91,31 +95,52 @@ TrajectoryWriter::TrajectoryWriter(std::FILE* out, const Header& header, bool bi
 TrajectoryWriter::TrajectoryWriter(std::FILE* out, bool binary, long long particles, int fields, StreamPosition at)
     : out_(out), binary_(binary), values_(static_cast<std::size_t>(particles) * fields), written_(at.frames),
       bytes_(at.bytes) {
-    if (!binary) buf_.resize(32 * (values_ + 2));  // a text line; binary frames need none
+    // A text frame: two %.17g and a space and %.9g per value, each under 32 bytes.
+    frame_bytes_ = binary ? 16 + 4 * values_ : 32 * (values_ + 2);
+    block_.resize(std::max(block_bytes / frame_bytes_, std::size_t{1}) * frame_bytes_);
+    if (!binary) text_.resize(values_);
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+    // Past an error (the run failed, an exception is on its way): the
+    // frames so far, for what the reader makes of a stream cut short.
+    if (held_) (void)fwrite_unlocked(block_.data(), 1, held_, out_);
+}
+
+float* TrajectoryWriter::next_frame() {
+    return binary_ ? reinterpret_cast<float*>(block_.data() + held_ + 16) : text_.data();
+}
+
+void TrajectoryWriter::write(double t, double y_bottom) {
+    char* p = block_.data() + held_;
+    if (binary_) {
+        // t and y_bottom before the floats next_frame() took.
+        const double head[2] = {t, y_bottom};
+        std::memcpy(p, head, sizeof head);
+        p += frame_bytes_;
+    } else {
+        p += std::snprintf(p, 64, "%.17g %.17g", t, y_bottom);
+        for (std::size_t k = 0; k < values_; ++k)
+            p += std::snprintf(p, 32, " %.9g", static_cast<double>(text_[k]));  // 9 digits: f32 round-trip
+        *p++ = '\n';
+    }
+    const std::size_t n = static_cast<std::size_t>(p - (block_.data() + held_));
+    held_ += n;
+    bytes_ += n;
+    ++written_;
+    if (block_.size() - held_ < frame_bytes_) flush();
 }
 
 void TrajectoryWriter::write(double t, double y_bottom, const float* data) {
-    if (binary_) {
-        // t and y_bottom, then the floats straight from the caller: one copy
-        // into stdio's buffer, not two; unlocked, the writer being the
-        // stream's only user (as the reader).
-        const double head[2] = {t, y_bottom};
-        const std::size_t floats = 4 * values_;
-        if (fwrite_unlocked(head, 1, sizeof head, out_) != sizeof head ||
-            fwrite_unlocked(data, 1, floats, out_) != floats)
-            throw RuntimeFailure("writing the trajectory failed");
-        bytes_ += sizeof head + floats;
-    } else {
-        char* p = buf_.data();
-        p += std::snprintf(p, 64, "%.17g %.17g", t, y_bottom);
-        for (std::size_t k = 0; k < values_; ++k)
-            p += std::snprintf(p, 32, " %.9g", static_cast<double>(data[k]));  // 9 digits: f32 round-trip
-        *p++ = '\n';
-        std::size_t n = static_cast<std::size_t>(p - buf_.data());
-        if (std::fwrite(buf_.data(), 1, n, out_) != n) throw RuntimeFailure("writing the trajectory failed");
-        bytes_ += n;
-    }
-    ++written_;
+    std::memcpy(next_frame(), data, 4 * values_);
+    write(t, y_bottom);
+}
+
+void TrajectoryWriter::flush() {
+    // Unlocked: the writer is the stream's only user (as the reader).
+    if (held_ && fwrite_unlocked(block_.data(), 1, held_, out_) != held_)
+        throw RuntimeFailure("writing the trajectory failed");
+    held_ = 0;
 }
 
 // ---------------------------------------------------------------- reader

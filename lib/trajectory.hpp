@@ -77,6 +77,12 @@ struct StreamPosition {
     std::uint64_t bytes = 0;
 };
 
+// Frames are composed in a block of the writer's own (about a MiB) and
+// handed to the stream when the block is full, at flush(), and when the
+// writer goes (then without a word on an error: call flush() at the end).
+// A binary frame may be composed in place (next_frame(), then write(t,
+// y_bottom)), which copies nothing: handed to an unbuffered stream
+// (prepare_stream_stdout), the block goes to write(2) as it is.
 class TrajectoryWriter {
 public:
     // Writes the header at once: "vibrotemp-trajectory 1", the entries, "end_header".
@@ -84,7 +90,18 @@ public:
     // Continues a stream that an earlier process wrote up to `at` (dem
     // --resume): writes nothing before the next frame.
     TrajectoryWriter(std::FILE* out, bool binary, long long particles, int fields, StreamPosition at);
+    ~TrajectoryWriter();
+    TrajectoryWriter(const TrajectoryWriter&) = delete;
+    TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+    // Where the next frame's particles*fields floats go, to be followed by
+    // write(t, y_bottom).
+    float* next_frame();
+    void write(double t, double y_bottom);
+    // A frame from `data` (a copy).
     void write(double t, double y_bottom, const float* data);
+    // The frames written so far to the stream; throws RuntimeFailure if it
+    // refuses them.
+    void flush();
     long long frames_written() const { return written_; }
     StreamPosition position() const { return {written_, bytes_}; }
 
@@ -92,9 +109,12 @@ private:
     std::FILE* out_;
     bool binary_;
     std::size_t values_;
+    std::size_t frame_bytes_;  // the most one frame takes in the block
     long long written_ = 0;
     std::uint64_t bytes_ = 0;
-    std::vector<char> buf_;  // a text line
+    std::vector<char> block_;
+    std::size_t held_ = 0;     // bytes of the block not yet handed to the stream
+    std::vector<float> text_;  // a text frame's values, before formatting
 };
 
 class TrajectoryReader {

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
         if (!vt::parse_options(argc, argv, desc, {}, {"scene", 1}, vm, note.c_str())) return 0;
         const vt::SimulationRequest req = vt::simulation_request(vm);
         const vt::Scene scene = vt::load_scene(req.scene_path, req.overrides);
-        vt::buffer_stream_stdout();
+        vt::prepare_stream_stdout();
         if (vm["describe"].as<bool>()) {
             const vt::Header echo = scene.echo();
             for (const auto& [k, v] : echo.entries()) std::printf("%s %s\n", k.c_str(), v.c_str());

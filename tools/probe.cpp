@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
         const vt::ProbePlan plan = vt::forced_cells(scene, pr);
         for (const auto& [k, v] : plan.skipped.entries())
             std::fprintf(stderr, "probe: cell %s skipped: no flow direction\n", v.c_str());
-        vt::buffer_stream_stdout();
+        vt::prepare_stream_stdout();
         const std::string command = vt::command_line(argc, argv, vt::run_control_options());
         return vt::simulate(scene, plan.forced, req, stdout, "probe", command, plan.skipped) ? 0 : vt::exit_stopped;
     });

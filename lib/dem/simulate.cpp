@@ -208,12 +208,11 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
         done += n;
         progress.update(done);
     }
-    std::vector<float> buf(static_cast<std::size_t>(scene.particles()) * fields);
     int stopped_by = 0;  // the signal, or -1 for --stop-after
     for (std::int64_t f = first; f < frames; ++f) {
         if (f > 0) engine.run(scene.sample_every, leave);
-        engine.frame(buf.data(), req.velocities);
-        writer->write(engine.time(), engine.bottom(), buf.data());
+        engine.frame(writer->next_frame(), req.velocities);
+        writer->write(engine.time(), engine.bottom());
         progress.update(engine.step() - start_step);
         if (f + 1 == frames) break;  // complete: nothing left to checkpoint
         const int sig = stop_signal();
@@ -223,10 +222,12 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
             save_checkpoint(req.checkpoint, tool, h, *writer, engine);
             // The frames so far go to the reader now, so that its checkpoint
             // of the same frame follows closely.
+            writer->flush();
             if (std::fflush(out) != 0) throw RuntimeFailure("writing the trajectory failed");
         }
         if (stopped_by) break;
     }
+    writer->flush();
     const double secs = progress.seconds();
     const std::int64_t steps = engine.step() - start_step;
     std::fprintf(stderr,

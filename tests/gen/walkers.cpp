@@ -192,6 +192,7 @@ int main(int argc, char** argv) {
                 else if (u < p.xp + p.xm + p.yp + p.ym) --cj[w];
             }
         }
+        writer.flush();
         return 0;
     });
 }

@@ -78,6 +78,7 @@ std::string make_stream(bool binary) {
     vt::TrajectoryWriter w(f.get(), test_header(binary), binary, particles, fields);
     for (int k = 0; k < 3; ++k) w.write(times[k], bottoms[k], frames_data[k].data());
     CHECK(w.frames_written() == 3);
+    w.flush();
     return contents(f.get());
 }
 
@@ -269,5 +270,49 @@ TEST_CASE("trajectory: a non-finite value is rejected, naming the frame and part
     vt::TrajectoryWriter w(f.get(), test_header(false), false, particles, fields);
     data[1][5] = std::numeric_limits<float>::quiet_NaN();
     for (int k = 0; k < 3; ++k) w.write(times[k], bottoms[k], data[k].data());
+    w.flush();
     CHECK_THAT(input_error(contents(f.get())), Contains("frame 2") && Contains("particle 2") && Contains("non-finite"));
+}
+
+TEST_CASE("trajectory: frames held in blocks reach the stream whole, in order, composed in place or copied",
+          "[dem][trajectory]") {
+    // Enough frames for several of the writer's blocks (about a MiB each),
+    // and a last one partly filled: the stream after flush() is the
+    // header and every frame, the same bytes whichever way they were given,
+    // and position() counts them; before flush() the stream holds whole
+    // blocks only.
+    for (bool binary : {true, false}) {
+        INFO((binary ? "binary" : "text"));
+        constexpr long long many = 400;  // particles
+        const long long frames = binary ? 4000 : 300;
+        vt::Header h = vt::TrajectoryMeta::stream_keys(binary, many, {}, 1, 98, 0.01, frames, false);
+        File in_place = temp_stream(), copied = temp_stream();
+        vt::TrajectoryWriter a(in_place.get(), h, binary, many, 2), b(copied.get(), h, binary, many, 2);
+        const std::size_t header_bytes = contents(in_place.get()).size();
+        std::vector<float> data(2 * many);
+        for (long long n = 0; n < frames; ++n) {
+            for (std::size_t v = 0; v < data.size(); ++v) data[v] = static_cast<float>(n) + 0.001f * v;
+            std::memcpy(a.next_frame(), data.data(), data.size() * sizeof(float));
+            a.write(0.01 * n, std::sin(0.01 * n));
+            b.write(0.01 * n, std::sin(0.01 * n), data.data());
+        }
+        const std::size_t before = contents(in_place.get()).size();
+        CHECK(before > header_bytes);  // some blocks went on their own
+        CHECK(before < a.position().bytes);
+        a.flush();
+        b.flush();
+        const std::string sa = contents(in_place.get()), sb = contents(copied.get());
+        CHECK(sa == sb);
+        CHECK(sa.size() == a.position().bytes);
+        CHECK(a.position().frames == frames);
+        File back = stream_of(sa);
+        vt::TrajectoryReader r(back.get(), "blocks.traj");
+        vt::Frame f;
+        long long read = 0;
+        for (; r.next(f); ++read) {
+            REQUIRE(f.t == 0.01 * read);
+            REQUIRE(f.data.back() == static_cast<float>(read) + 0.001f * (data.size() - 1));
+        }
+        CHECK(read == frames);
+    }
 }
