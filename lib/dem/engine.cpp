@@ -217,6 +217,22 @@ std::array<std::size_t, 4> near_walls(std::size_t n, const WallGaps& g, std::uin
     return {c0, c1, c2, c3};
 }
 
+// A frame's x y [vx vy] of every disk as f32 (Engine::frame): one loop per
+// layout, each with a constant stride, which GCC vectorises; compiled for
+// AVX2 and AVX-512 too, as the integrator's sweeps.
+template <int Fields>
+VT_CLONES void frame_fields(std::size_t n, const double* __restrict x, const double* __restrict y,
+                            const double* __restrict vx, const double* __restrict vy, float* __restrict out) {
+    for (std::size_t k = 0; k < n; ++k) {
+        out[Fields * k] = static_cast<float>(x[k]);
+        out[Fields * k + 1] = static_cast<float>(y[k]);
+        if constexpr (Fields == 4) {
+            out[4 * k + 2] = static_cast<float>(vx[k]);
+            out[4 * k + 3] = static_cast<float>(vy[k]);
+        }
+    }
+}
+
 std::string describe(double v) {
     std::ostringstream s;
     s.precision(6);
@@ -803,20 +819,11 @@ void Engine::compute_forces(const S& sp) {
 }
 
 void Engine::frame(float* out, bool velocities) const {
-    // One loop per layout, each with a constant stride, which GCC vectorises.
     if (velocities) {
         require_whole("frame() with velocities");
-        for (std::size_t k = 0; k < n_; ++k) {
-            out[4 * k] = static_cast<float>(s_.x[k]);
-            out[4 * k + 1] = static_cast<float>(s_.y[k]);
-            out[4 * k + 2] = static_cast<float>(s_.vx[k]);
-            out[4 * k + 3] = static_cast<float>(s_.vy[k]);
-        }
+        frame_fields<4>(n_, s_.x.data(), s_.y.data(), s_.vx.data(), s_.vy.data(), out);
     } else {
-        for (std::size_t k = 0; k < n_; ++k) {
-            out[2 * k] = static_cast<float>(s_.x[k]);
-            out[2 * k + 1] = static_cast<float>(s_.y[k]);
-        }
+        frame_fields<2>(n_, s_.x.data(), s_.y.data(), nullptr, nullptr, out);
     }
 }
 
