@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "clones.hpp"
 
 namespace vt {
 
@@ -59,17 +63,47 @@ bool some_moved(std::size_t n, const double* __restrict x, const double* __restr
     return moved != 0;
 }
 
-// The first disk with a non-finite coordinate, or all_finite. x - x is 0
-// for a finite x and NaN otherwise, so one OR over the disks, which GCC
-// vectorises (Neighbours::displaced), answers for them all; only a bed
-// that has blown up is looked at disk by disk.
-std::size_t first_non_finite(std::size_t n, const double* __restrict x, const double* __restrict y) {
+// Whether some coordinate is not finite: x - x is 0 for a finite x and NaN
+// otherwise, so one OR over the disks answers for them all. Cloned, as the
+// engine's sweeps, which GCC vectorises for AVX2 and AVX-512 (for SSE2 it
+// left it scalar).
+VT_CLONES bool some_non_finite(std::size_t n, const double* __restrict x, const double* __restrict y) {
     std::uint64_t bad = 0;
     for (std::size_t k = 0; k < n; ++k) bad |= std::uint64_t{!((x[k] - x[k]) + (y[k] - y[k]) == 0)};
-    if (bad == 0) return Neighbours::all_finite;
+    return bad != 0;
+}
+
+// The first disk with a non-finite coordinate, or all_finite; only a bed
+// that has blown up is looked at disk by disk.
+std::size_t first_non_finite(std::size_t n, const double* __restrict x, const double* __restrict y) {
+    if (!some_non_finite(n, x, y)) return Neighbours::all_finite;
     for (std::size_t k = 0; k < n; ++k)
         if (!std::isfinite(x[k]) || !std::isfinite(y[k])) return k;
     return Neighbours::all_finite;
+}
+
+// The skins of a build in [0, max_skin], which the columns were made wide
+// enough for (a NaN, and -0, become +0: a skin out of range would lose
+// pairs), and their squares; returns the widest. Cloned and of restrict
+// parameters, so that it vectorises (through the members it stayed
+// scalar); the widest by the skins' bits, which for doubles >= +0 order as
+// the values do, since a maximum of doubles GCC vectorises only if it may
+// ignore NaNs and the sign of zero.
+VT_CLONES double clamp_skins(std::size_t n, const double* __restrict skin, double max_skin, double* __restrict out,
+                             double* __restrict out2) {
+    std::uint64_t widest = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double s = skin[k] > 0 ? skin[k] : 0;
+        const double c = s < max_skin ? s : max_skin;
+        out[k] = c;
+        out2[k] = c * c;
+        std::uint64_t bits;
+        std::memcpy(&bits, &c, sizeof c);
+        widest = bits > widest ? bits : widest;
+    }
+    double w;
+    std::memcpy(&w, &widest, sizeof w);
+    return w;
 }
 
 }  // namespace
@@ -213,16 +247,7 @@ std::size_t Neighbours::build(const double* x, const double* y, const double* sk
         xi_.swap(old_xi_);
     }
     swept_ = 0;
-    double widest = 0;
-    for (std::size_t k = 0; k < n_; ++k) {
-        // In [0, max_skin], which the columns were made wide enough for (a
-        // NaN becomes 0): a skin out of range would lose pairs.
-        const double s = skin[k] >= 0 ? skin[k] : 0;
-        skin_[k] = s < max_skin_ ? s : max_skin_;
-        trigger2_[k] = skin_[k] * skin_[k];
-        widest = std::max(widest, skin_[k]);
-    }
-    widest += cutoff_ / 2;
+    const double widest = clamp_skins(n_, skin, max_skin_, skin_.data(), trigger2_.data()) + cutoff_ / 2;
     sort_into_columns(x, y);
     // Column c at slots column_start_[c] + c on, its sentinel after it.
     for (int c = 0; c < columns_; ++c) {
