@@ -129,11 +129,15 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 // in the same order (Engine::run_impl). Their last use, until the step's
 // forces are added into the same arrays (compute_forces): the sweep leaves
 // them zero, where a fill of its own cost as much as the zeroing stores.
-template <int Kicks>
-VT_CLONES bool kick_drift_predict(
-    std::size_t n, double h, double dt, double* __restrict x, double* __restrict y, double* __restrict vx,
-    double* __restrict vy, double* __restrict ax, double* __restrict ay, double* __restrict px,
-    double* __restrict py, const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
+// With friction (Spin) the spins w likewise, by the angular accelerations
+// alpha, predicted into wp, in the same sweep.
+template <int Kicks, bool Spin>
+VT_CLONES bool kick_drift_predict(std::size_t n, double h, double dt, double* __restrict x, double* __restrict y,
+                                  double* __restrict vx, double* __restrict vy, double* __restrict ax,
+                                  double* __restrict ay, double* __restrict px, double* __restrict py,
+                                  double* __restrict w, double* __restrict alpha, double* __restrict wp,
+                                  const double* __restrict x0, const double* __restrict y0,
+                                  const double* __restrict limit2) {
     std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
         if constexpr (Kicks == 2) vx[k] += h * ax[k];
@@ -146,19 +150,15 @@ VT_CLONES bool kick_drift_predict(
         y[k] += dt * vy[k];
         py[k] = vy[k] + h * ay[k];
         ay[k] = 0;
+        if constexpr (Spin) {
+            if constexpr (Kicks == 2) w[k] += h * alpha[k];
+            w[k] += h * alpha[k];
+            wp[k] = w[k] + h * alpha[k];
+            alpha[k] = 0;
+        }
         moved |= Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
     }
     return moved != 0;
-}
-template <int Kicks>
-VT_CLONES void kick_predict(std::size_t n, double h, double* __restrict v, double* __restrict a,
-                            double* __restrict predicted) {
-    for (std::size_t k = 0; k < n; ++k) {
-        if constexpr (Kicks == 2) v[k] += h * a[k];
-        v[k] += h * a[k];
-        predicted[k] = v[k] + h * a[k];
-        a[k] = 0;
-    }
 }
 VT_CLONES void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
     for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
@@ -553,6 +553,7 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     const double dt = scene_.dt, h = dt / 2;
     double *x = s_.x.data(), *y = s_.y.data(), *vx = s_.vx.data(), *vy = s_.vy.data();
     double *ax = s_.ax.data(), *ay = s_.ay.data(), *px = vpx_.data(), *py = vpy_.data();
+    double *w = s_.w.data(), *alpha = s_.alpha.data(), *wp = wp_.data();  // empty without friction
     xi_dt_ = dt;
     // Each step closes with a half kick by the new accelerations; it is
     // merged into the next step's opening kick (kick_drift_predict<2>). The
@@ -560,12 +561,10 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     for (std::int64_t step = 0; step < steps; ++step) {
         const bool first = step == 0 && !half_kick_owed_;
         const bool moved =
-            first ? kick_drift_predict<1>(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2())
-                  : kick_drift_predict<2>(n, h, dt, x, y, vx, vy, ax, ay, px, py, nb_.x0(), nb_.y0(), nb_.trigger2());
-        if constexpr (Friction) {
-            if (first) kick_predict<1>(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
-            else kick_predict<2>(n, h, s_.w.data(), s_.alpha.data(), wp_.data());
-        }
+            first ? kick_drift_predict<1, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
+                                                    nb_.y0(), nb_.trigger2())
+                  : kick_drift_predict<2, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
+                                                    nb_.y0(), nb_.trigger2());
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
         if (++steps_since_build_ >= bottom_steps_ || moved) {
