@@ -558,8 +558,13 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     // Each step closes with a half kick by the new accelerations; it is
     // merged into the next step's opening kick (kick_drift_predict<2>). The
     // last step's is owed (run() pays it, or the next run()'s first step).
+    // One owed from before is paid by the first step: a run that fails
+    // midway owes nothing, its state that of the failed step, as before
+    // kicks were owed.
+    const bool owed = half_kick_owed_;
+    half_kick_owed_ = false;
     for (std::int64_t step = 0; step < steps; ++step) {
-        const bool first = step == 0 && !half_kick_owed_;
+        const bool first = step == 0 && !owed;
         const bool moved =
             first ? kick_drift_predict<1, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
                                                     nb_.y0(), nb_.trigger2())
@@ -575,7 +580,7 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
         }
         compute_forces<S, Friction, Forcing>(sp);
     }
-    if (steps > 0) half_kick_owed_ = true;
+    half_kick_owed_ = steps > 0 || owed;
     stats_.rebuilds = nb_.builds();
 }
 
