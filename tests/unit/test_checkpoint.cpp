@@ -27,6 +27,7 @@
 #include "errors.hpp"
 #include "rng.hpp"
 #include "support/dem_scene.hpp"
+#include "support/same_state.hpp"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
@@ -72,10 +73,7 @@ void write_sample(const std::string& path, const std::string& tool = "dem") {
     w.commit(path);
 }
 
-// The bits of a double vector, to compare -0 and 0 apart.
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
+using vt_test::same_bits;
 
 }  // namespace
 
@@ -188,19 +186,8 @@ TEST_CASE("checkpoint: the stream fingerprint ignores the last command line only
 }
 
 TEST_CASE("checkpoint: a restored engine continues bit for bit", "[checkpoint]") {
-    struct Case {
-        const char* name;
-        vt::Scene scene;
-        std::vector<vt::ForceCell> forced;
-    };
-    const std::vector<Case> cases = {
-        {"frictionless", vt_test::paper_scene("uniform", {"friction.mu=0"}), {}},
-        {"friction", vt_test::paper_scene("uniform"), {}},
-        {"two species", vt_test::paper_scene("segregated"), {}},
-        {"forced", vt_test::paper_scene("uniform"), {{5, 5, 0, 1, 0.5}, {8, 3, 1, 0, 0.4}}},
-    };
     TempDir dir;
-    for (const Case& c : cases) {
+    for (const vt_test::LoopVariant& c : vt_test::step_loop_variants()) {
         INFO(c.name);
         vt::Engine a(c.scene, c.forced);
         a.run(30000);  // long past the settling: other disks at the walls than at the start
@@ -212,17 +199,7 @@ TEST_CASE("checkpoint: a restored engine continues bit for bit", "[checkpoint]")
         b.restore(vt::CheckpointReader(path, "dem"));
         a.run(2001);
         b.run(2001);
-        const vt::State &sa = a.state(), &sb = b.state();
-        CHECK(sa.step == sb.step);
-        CHECK(sa.t == sb.t);
-        CHECK(same_bits(sa.x, sb.x));
-        CHECK(same_bits(sa.y, sb.y));
-        CHECK(same_bits(sa.vx, sb.vx));
-        CHECK(same_bits(sa.vy, sb.vy));
-        CHECK(same_bits(sa.w, sb.w));
-        CHECK(same_bits(sa.xi_bottom, sb.xi_bottom));
-        CHECK(a.stats().rebuilds == b.stats().rebuilds);
-        CHECK(a.stats().max_overlap == b.stats().max_overlap);
+        vt_test::check_same_state(a, b);
     }
 }
 

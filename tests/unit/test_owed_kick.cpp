@@ -7,53 +7,18 @@
 // 3. place() and prepare() pay it before they change the state.
 #include <catch2/catch.hpp>
 
-#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 #include "checkpoint.hpp"
 #include "dem/engine.hpp"
 #include "support/dem_scene.hpp"
+#include "support/same_state.hpp"
 
-namespace {
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
-
-// Every array of the state, bit for bit, and the step loop's counters.
-void check_same(const vt::Engine& a, const vt::Engine& b) {
-    const vt::State &sa = a.state(), &sb = b.state();
-    CHECK(sa.step == sb.step);
-    CHECK(sa.t == sb.t);
-    CHECK(same_bits(sa.x, sb.x));
-    CHECK(same_bits(sa.y, sb.y));
-    CHECK(same_bits(sa.vx, sb.vx));
-    CHECK(same_bits(sa.vy, sb.vy));
-    CHECK(same_bits(sa.ax, sb.ax));
-    CHECK(same_bits(sa.ay, sb.ay));
-    CHECK(same_bits(sa.w, sb.w));
-    CHECK(same_bits(sa.alpha, sb.alpha));
-    CHECK(same_bits(sa.xi_bottom, sb.xi_bottom));
-    CHECK(a.stats().rebuilds == b.stats().rebuilds);
-    CHECK(a.stats().max_overlap == b.stats().max_overlap);
-}
-
-}  // namespace
+using vt_test::check_same_state;
 
 TEST_CASE("owed kick: runs that owe the closing half kick give the bits of runs that pay it", "[dem]") {
-    struct Case {
-        const char* name;
-        vt::Scene scene;
-        std::vector<vt::ForceCell> forced;
-    };
-    const std::vector<Case> cases = {
-        {"frictionless", vt_test::paper_scene("uniform", {"friction.mu=0"}), {}},
-        {"friction", vt_test::paper_scene("uniform"), {}},
-        {"two species", vt_test::paper_scene("segregated"), {}},
-        {"forced", vt_test::paper_scene("uniform"), {{5, 5, 0, 1, 0.5}, {8, 3, 1, 0, 0.4}}},
-    };
-    for (const Case& c : cases) {
+    for (const vt_test::LoopVariant& c : vt_test::step_loop_variants()) {
         INFO(c.name);
         vt::Engine paid(c.scene, c.forced), owed(c.scene, c.forced);
         // Through the landing and into the shaken bed, in calls of a frame's
@@ -71,12 +36,12 @@ TEST_CASE("owed kick: runs that owe the closing half kick give the bits of runs 
         CHECK(owed.time() == paid.state().t);
         owed.settle();
         CHECK_FALSE(owed.kick_owed());
-        check_same(paid, owed);
+        check_same_state(paid, owed);
         // And on from a paid state, the first step with its single opening kick.
         paid.run(3);
         owed.run(3, vt::Engine::Velocities::owed);
         owed.run(0);  // nothing to step: pays what is owed
-        check_same(paid, owed);
+        check_same_state(paid, owed);
     }
 }
 
@@ -110,11 +75,11 @@ TEST_CASE("owed kick: place() and prepare() pay it first", "[dem]") {
         paid.place(0, x, y, 0.25, -0.5, 0.1);
         owed.place(0, x, y, 0.25, -0.5, 0.1);
         CHECK_FALSE(owed.kick_owed());
-        check_same(paid, owed);
+        check_same_state(paid, owed);
         paid.run(100);
         owed.run(100, vt::Engine::Velocities::owed);
         paid.prepare();
         owed.prepare();
-        check_same(paid, owed);
+        check_same_state(paid, owed);
     }
 }
