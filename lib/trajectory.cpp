@@ -78,7 +78,7 @@ Header TrajectoryMeta::stream_keys(bool binary, long long particles,
 
 // ---------------------------------------------------------------- writer
 
-// Frames per block: at least one, else about a MiB's worth.
+// A block holds as many whole frames as fit in this (at least one).
 static constexpr std::size_t block_bytes = 1 << 20;
 
 TrajectoryWriter::TrajectoryWriter(std::FILE* out, const Header& header, bool binary,

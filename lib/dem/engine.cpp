@@ -126,9 +126,9 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 // to ask for a rebuild of the neighbour list (Neighbours::displaced).
 // Kicks = 2 gives first the last step's closing half kick, which uses the
 // same accelerations: one sweep where there were two, the same operations
-// in the same order (Engine::run_impl). Their last use, until the step's
-// forces are added into the same arrays (compute_forces): the sweep leaves
-// them zero, where a fill of its own cost as much as the zeroing stores.
+// in the same order (Engine::run_impl). It is their last use before the
+// step's forces are added into the same arrays (compute_forces), so the
+// sweep leaves them zero, in place of a fill of their own before the forces.
 // With friction (Spin) the spins w likewise, by the angular accelerations
 // alpha, predicted into wp, in the same sweep.
 template <int Kicks, bool Spin>
