@@ -74,6 +74,7 @@ void Engine::restore(const CheckpointReader& r) {
                 throw InputError(r.path() + ": " + near_wall_names[k] + " is not an ascending list of disks");
     }
     nb_.restore(r);
+    builds_before_ = stats_.rebuilds - nb_.builds();  // the count goes on from the checkpoint's
     half_kick_owed_ = false;
     check_state();
 }

@@ -203,6 +203,28 @@ TEST_CASE("checkpoint: a restored engine continues bit for bit", "[checkpoint]")
     }
 }
 
+TEST_CASE("checkpoint: a restored engine counts its list builds on, after set_skin()", "[checkpoint]") {
+    // set_skin() restarts the list's own count (nb.builds) but not the
+    // engine's (rebuilds): the restored engine must go on from the latter.
+    TempDir dir;
+    const vt::Scene scene = vt_test::paper_scene("uniform", {"friction.mu=0.5"});
+    vt::Engine a(scene);
+    a.run(4000);
+    a.set_skin(0.1, 0);
+    a.run(1000);
+    const std::string path = dir.file("skin");
+    vt::CheckpointWriter w("dem");
+    a.save(w);
+    w.commit(path);
+    vt::Engine b(scene);
+    b.set_skin(0.1, 0);  // the list's settings are the engine's, not the checkpoint's
+    b.restore(vt::CheckpointReader(path, "dem"));
+    CHECK(b.stats().rebuilds == a.stats().rebuilds);
+    a.run(2001);
+    b.run(2001);
+    vt_test::check_same_state(a, b);
+}
+
 TEST_CASE("checkpoint: an engine of another scene refuses the checkpoint", "[checkpoint]") {
     TempDir dir;
     const std::string path = dir.file("c");

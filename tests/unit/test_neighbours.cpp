@@ -321,6 +321,31 @@ TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[d
     CHECK(found == n - 2);
 }
 
+TEST_CASE("neighbours: stats().rebuilds counts every list build across set_skin()", "[dem][neighbours]") {
+    // set_skin() builds the list afresh, and the list's own count restarts
+    // there; the engine's goes on. bench-skins takes a run's builds as the
+    // difference of the engine's count across it, after a warm-up and
+    // set_skin(): with the count restarting, that difference was the run's
+    // builds less the warm-up's (docs/performance.md, session 13).
+    const vt::Scene scene = vt_test::paper_scene("uniform", {"friction.mu=0.5"});
+    vt::Engine e(scene);
+    CHECK(e.stats().rebuilds == 1);  // the constructor's build
+    e.run(6000);
+    const std::int64_t warm = e.stats().rebuilds;
+    CHECK(warm > 1);
+    e.set_skin(0.05, 10);
+    CHECK(e.stats().rebuilds == warm + 1);
+    const std::int64_t steps = 3000;
+    e.run(steps);
+    const std::int64_t builds = e.stats().rebuilds - (warm + 1);
+    // The list is rebuilt at least every time the bottom could have moved
+    // the largest skin (Engine::start_lists), and at most every step.
+    const double bottom_steps = e.skin_cap() / (std::fabs(scene.amplitude * scene.omega) * scene.dt);
+    INFO("warm-up " << warm << " builds, then " << builds << " in " << steps << " steps");
+    CHECK(builds >= static_cast<std::int64_t>(std::floor(static_cast<double>(steps) / std::floor(bottom_steps))));
+    CHECK(builds <= steps);
+}
+
 TEST_CASE("neighbours: the trajectory does not depend on the skins", "[dem][neighbours]") {
     // The list is in canonical (first, second) order and pairs out of
     // contact add nothing, so the force sums, and every bit of the state,
