@@ -73,6 +73,19 @@ echo "periodic checkpoints: on the first frame at or after each multiple; head -
 # 3. SIGTERM while running. The output file grows once dem has written its
 # first buffer of frames, past the equilibration: the signal then lands
 # between frames.
+# has_frames FILE RESUMED: whether the stream in FILE holds a frame. A
+# resumed run writes no header; a fresh one writes its header at once
+# (stdout is unbuffered), before it equilibrates, and its frames in blocks
+# later: a SIGTERM in between would stop it before any frame.
+has_frames() {
+    local f=$1 resumed=$2 end
+    [[ -s $f ]] || return 1
+    [[ $resumed == 1 ]] && return 0
+    end=$(grep -a -b -m1 '^end_header$' "$f" | cut -d: -f1)
+    [[ -n $end ]] && (($(stat -c %s "$f") > end + ${#end_header_line}))
+}
+end_header_line=$'end_header\n'
+
 # sigterm NAME TOOL KILLS ARGS...
 sigterm() {
     local name=$1 tool=$2 kills=$3
@@ -85,7 +98,7 @@ sigterm() {
         "$BIN/$tool" "$@" "${resume[@]}" --checkpoint "$d/c$k" >"$d/p$k" 2>"$d/p$k.err" &
         local pid=$!
         for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
-            [[ -s $d/p$k ]] && break
+            has_frames "$d/p$k" $((k > 1)) && break
             sleep 0.01
         done
         kill -TERM "$pid"
