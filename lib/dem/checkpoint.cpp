@@ -74,7 +74,6 @@ void Engine::restore(const CheckpointReader& r) {
                 throw InputError(r.path() + ": " + near_wall_names[k] + " is not an ascending list of disks");
     }
     nb_.restore(r);
-    builds_before_ = stats_.rebuilds - nb_.builds();  // the count goes on from the checkpoint's
     half_kick_owed_ = false;
     check_state();
 }
@@ -92,6 +91,7 @@ void Neighbours::save(CheckpointWriter& w) const {
 
 void Neighbours::restore(const CheckpointReader& r) {
     builds_ = r.get_int("nb.builds");
+    built_ = true;
     r.array("nb.first", first_);
     r.array("nb.second", second_, first_.size());
     if (history_) r.array("nb.xi", xi_, first_.size());

@@ -389,7 +389,6 @@ void Engine::prepare() {
 }
 
 void Engine::start_lists() {
-    builds_before_ += nb_.builds();
     nb_.configure(n_, 2 * max_radius_, skin_cap_, scene_.width, scene_.friction());
     // The bottom moves at most A omega dt per step: rebuild before it can
     // have moved the largest skin (find_near_walls).
@@ -398,7 +397,7 @@ void Engine::start_lists() {
     const std::size_t bad = build_lists();
     if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
     find_near_walls();
-    stats_.rebuilds = builds_before_ + nb_.builds();
+    stats_.rebuilds = nb_.builds();
 }
 
 void Engine::list_skins(double* __restrict skin) const {
@@ -583,7 +582,7 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
         compute_forces<S, Friction, Forcing>(sp);
     }
     half_kick_owed_ = steps > 0 || owed;
-    stats_.rebuilds = builds_before_ + nb_.builds();
+    stats_.rebuilds = nb_.builds();
 }
 
 // Disk-disk contacts. First the listed pairs that touch, compacted without

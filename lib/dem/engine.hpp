@@ -190,9 +190,6 @@ private:
     // have moved the largest skin.
     std::vector<std::uint32_t> near_wall_[4];
     std::int64_t steps_since_build_ = 0, bottom_steps_ = 0;
-    // List builds before the list was last configured afresh (set_skin()
-    // restarts its count), so that stats().rebuilds goes on counting.
-    std::int64_t builds_before_ = 0;
     // The skins' floor and cap (lengths) and horizon (time), and scratch
     // for the skins of a build.
     double skin_floor_ = 0, skin_cap_ = 0, skin_horizon_ = 0;

@@ -17,7 +17,7 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     columns_ = std::max(1, static_cast<int>(std::floor(width / (cutoff + 2 * max_skin))));
     history_ = history;
     wide_window_ = wide_sweep_window();
-    builds_ = 0;
+    built_ = false;  // builds_ goes on: it counts over the list's life
     x0_.assign(n, 0);
     y0_.assign(n, 0);
     skin_.assign(n, 0);
@@ -109,7 +109,7 @@ VT_CLONES double clamp_skins(std::size_t n, const double* __restrict skin, doubl
 }  // namespace
 
 std::size_t Neighbours::update(const double* x, const double* y, const double* skin) {
-    return builds_ == 0 || some_moved(n_, x, y, x0_.data(), y0_.data(), trigger2_.data()) ? build(x, y, skin)
+    return !built_ || some_moved(n_, x, y, x0_.data(), y0_.data(), trigger2_.data()) ? build(x, y, skin)
                                                                                           : all_finite;
 }
 
@@ -241,6 +241,7 @@ void Neighbours::carry_history() {
 std::size_t Neighbours::build(const double* x, const double* y, const double* skin) {
     if (const std::size_t bad = first_non_finite(n_, x, y); bad != all_finite) return bad;
     ++builds_;
+    built_ = true;
     if (history_) {
         first_.swap(old_first_);
         second_.swap(old_second_);

@@ -65,6 +65,7 @@ public:
     const double* trigger2() const { return trigger2_.data(); }  // and its square
     // Builds the list; same return value as update().
     std::size_t build(const double* x, const double* y, const double* skin);
+    // Builds over the list's life, those before a configure() included.
     std::int64_t builds() const { return builds_; }
 
     std::size_t pairs() const { return first_.size(); }
@@ -101,6 +102,7 @@ private:
     bool history_ = false;
     SweepWindow wide_window_ = nullptr;  // the wide sweep, or nullptr: one candidate at a time
     std::int64_t builds_ = 0;
+    bool built_ = false;  // since the last configure(): update() builds first if not
     std::vector<std::uint32_t> first_, second_;
     std::vector<double> xi_;
     std::vector<double> x0_, y0_;                // positions at the last build

@@ -70,9 +70,8 @@ for c in "$d/c.prev" "$d/c"; do
 done
 echo "periodic checkpoints: on the first frame at or after each multiple; head -c stream_bytes + resumed = the stream"
 
-# 3. SIGTERM while running. The output file grows once dem has written its
-# first buffer of frames, past the equilibration: the signal then lands
-# between frames.
+# 3. SIGTERM while running, once the stream holds a frame: the signal then
+# lands between frames, past the equilibration.
 # has_frames FILE RESUMED: whether the stream in FILE holds a frame. A
 # resumed run writes no header; a fresh one writes its header at once
 # (stdout is unbuffered), before it equilibrates, and its frames in blocks

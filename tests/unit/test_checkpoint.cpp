@@ -204,8 +204,8 @@ TEST_CASE("checkpoint: a restored engine continues bit for bit", "[checkpoint]")
 }
 
 TEST_CASE("checkpoint: a restored engine counts its list builds on, after set_skin()", "[checkpoint]") {
-    // set_skin() restarts the list's own count (nb.builds) but not the
-    // engine's (rebuilds): the restored engine must go on from the latter.
+    // After set_skin() (a list configured afresh) the restored engine goes
+    // on counting from the checkpoint's builds.
     TempDir dir;
     const vt::Scene scene = vt_test::paper_scene("uniform", {"friction.mu=0.5"});
     vt::Engine a(scene);

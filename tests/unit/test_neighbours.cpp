@@ -322,11 +322,11 @@ TEST_CASE("neighbours: the tangential history of a pair survives a rebuild", "[d
 }
 
 TEST_CASE("neighbours: stats().rebuilds counts every list build across set_skin()", "[dem][neighbours]") {
-    // set_skin() builds the list afresh, and the list's own count restarts
-    // there; the engine's goes on. bench-skins takes a run's builds as the
-    // difference of the engine's count across it, after a warm-up and
-    // set_skin(): with the count restarting, that difference was the run's
-    // builds less the warm-up's (docs/performance.md, session 13).
+    // set_skin() configures the list afresh and builds it; the count goes
+    // on. bench-skins takes a run's builds as the difference of the count
+    // across it, after a warm-up and set_skin(): when configure() restarted
+    // the count, that difference was the run's builds less the warm-up's
+    // (docs/performance.md, session 13).
     const vt::Scene scene = vt_test::paper_scene("uniform", {"friction.mu=0.5"});
     vt::Engine e(scene);
     CHECK(e.stats().rebuilds == 1);  // the constructor's build
