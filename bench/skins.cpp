@@ -1,7 +1,7 @@
 // bench-skins: what the neighbour list's skins cost (docs/performance.md,
 // session 5). For every floor:horizon setting (Engine::set_skin: each disk's
 // skin is floor diameters plus the distance it covers in horizon steps at
-// its speed) it prints one row: ns per step of the scene (the fastest of the
+// its speed relative to the bed's mean vertical velocity) it prints one row: ns per step of the scene (the fastest of the
 // rounds, the settings interleaved so that a machine whose speed drifts
 // favours none), the steps per list build, and the listed pairs per step.
 // The trajectory is the same for every setting (tests/unit/test_neighbours.cpp);
@@ -130,8 +130,9 @@ int main(int argc, char** argv) {
         po::options_description opts(
             "Usage: bench-skins [options]\n"
             "Per skin setting FLOOR:HORIZON (each disk's skin: FLOOR diameters plus the distance it\n"
-            "covers in HORIZON steps at its speed, at most 0.5 diameters or the floor): ns per step of\n"
-            "the scene, steps per neighbour-list build and listed pairs; a table on standard output.\n"
+            "covers in HORIZON steps at its speed relative to the bed's mean vertical velocity, at most\n"
+            "0.5 diameters or the floor): ns per step of the scene, steps per neighbour-list build and\n"
+            "listed pairs; a table on standard output.\n"
             "Example: bench-skins --set friction.mu=0 --skins '0.05:10 0.25:0' > skins.tsv\nOptions");
         opts.add_options()("help,h", "show this help and exit")
             ("scene", po::value(&st.scene)->default_value(st.scene), "the scene (run from the source tree)")

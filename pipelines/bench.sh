@@ -152,37 +152,36 @@ peer() {
     awk '/^lammps-peer: atoms/ && $3 != $5 {
         printf "bench: warning: LAMMPS lost %d of %d disks (%s)\n", $5 - $3, $5, FILENAME > "/dev/stderr" }' "$dir/log.lammps"
 }
-# peer_rate DIR [--set ...]: steps/s of the peer, the best of `repeat`
-# passes of lammps_steps steps, binary dump to /dev/null every sample_every steps.
-peer_rate() {
-    local dir=$1 best="" r
-    shift
-    peer_setup "$dir" "$@"
-    for ((r = 1; r <= repeat; r++)); do
-        peer "$dir" -var steps "$lammps_steps" -var dump "$dir/null.bin"
-        best="$best $(awk '/^Performance:/ { for (k = 2; k <= NF; k++) if ($k == "timesteps/s") r = $(k - 1) }
-                           END { print r }' "$dir/log.lammps")"
-    done
-    max <<< "$best"
+# peer_pass DIR: steps/s of one pass of the peer set up in DIR (peer_setup),
+# lammps_steps steps, binary dump to /dev/null every sample_every steps.
+peer_pass() {
+    peer "$1" -var steps "$lammps_steps" -var dump "$1/null.bin"
+    awk '/^Performance:/ { for (k = 2; k <= NF; k++) if ($k == "timesteps/s") r = $(k - 1) } END { print r }' \
+        "$1/log.lammps"
 }
 
 # ---------------------------------------------------------------- figures
 # dem on the uniform scene, one core, binary stream to /dev/null every
 # sample_every steps (bench-dem: frictionless and mu = 0.5).
 fig_dem() {
-    local r free="" fric="" peer_free=nan peer_fric=nan
+    local r free="" fric="" peer_free="" peer_fric="" lf=$out/lammps/frictionless lm=$out/lammps/friction
+    if [[ $lmp != none ]]; then  # the same two variants as bench-dem
+        peer_setup "$lf" --set friction.mu=0
+        peer_setup "$lm" --set friction.mu=0.5
+    fi
+    # Ours and the peer's passes alternate, so that the best of each comes
+    # from the same minutes of a machine whose speed drifts.
     for ((r = 1; r <= repeat; r++)); do
         on "$cpu" "$bin/bench-dem" "$scene" "$dem_steps" > "$out/logs/bench-dem.log" 2> "$out/logs/bench-dem.err"
         free="$free $(awk '$2 == "frictionless" { for (k = 3; k <= NF; k++) if ($k == "steps/s") print $(k - 1) }' "$out/logs/bench-dem.log")"
         fric="$fric $(awk '$2 == "friction" { for (k = 3; k <= NF; k++) if ($k == "steps/s") print $(k - 1) }' "$out/logs/bench-dem.log")"
+        if [[ $lmp != none ]]; then
+            peer_free="$peer_free $(peer_pass "$lf")"
+            peer_fric="$peer_fric $(peer_pass "$lm")"
+        fi
     done
-    if [[ $lmp != none ]]; then
-        # the same two variants as bench-dem
-        peer_free=$(peer_rate "$out/lammps/frictionless" --set friction.mu=0)
-        peer_fric=$(peer_rate "$out/lammps/friction" --set friction.mu=0.5)
-    fi
-    record dem-frictionless "$(max <<< "$free")" steps/s ">= 1.0e6" "$peer_free"
-    record dem-friction "$(max <<< "$fric")" steps/s ">= 0.7e6" "$peer_fric"
+    record dem-frictionless "$(max <<< "$free")" steps/s ">= 1.0e6" "$(max <<< "${peer_free:-nan}")"
+    record dem-friction "$(max <<< "$fric")" steps/s ">= 0.7e6" "$(max <<< "${peer_fric:-nan}")"
 }
 
 fig_cellify() {

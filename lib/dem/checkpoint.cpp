@@ -2,8 +2,8 @@
 //
 // Saved: State (positions, velocities, accelerations; with friction spins,
 // angular accelerations and the wall springs), the step count and t,
-// RunStats, the disks near each wall and the steps since the last list
-// build (find_near_walls), and the neighbour list (its pairs in their order, their
+// RunStats, the disks near each wall, the steps since the last list
+// build (find_near_walls) and the list's frame, and the neighbour list (its pairs in their order, their
 // tangential springs, the reference positions of the last build, the sort
 // order of the disks and the build count). Not saved, because the next step
 // recomputes it before reading it: the predicted velocities and spins, the
@@ -13,6 +13,7 @@
 // cell. The random generator is used only by initialise(), never by the
 // step loop, so it has no state to save.
 #include <algorithm>
+#include <cmath>
 
 #include "checkpoint.hpp"
 #include "dem/engine.hpp"
@@ -54,6 +55,8 @@ void Engine::save(CheckpointWriter& w) const {
     w.add_int("rebuilds", stats_.rebuilds);
     for_each_array(s_, scene_.friction(), [&](const char* name, const std::vector<double>& v) { w.array(name, v); });
     w.add_int("steps_since_build", steps_since_build_);
+    w.add_double("frame_vy", frame_vy_);
+    w.add_double("frame_bottom", frame_bottom_);
     for (int k = 0; k < 4; ++k) w.array(near_wall_names[k], near_wall_[k]);
     nb_.save(w);
 }
@@ -66,6 +69,10 @@ void Engine::restore(const CheckpointReader& r) {
     stats_.max_overlap = r.get_double("max_overlap");
     stats_.rebuilds = r.get_int("rebuilds");
     steps_since_build_ = r.get_int("steps_since_build");
+    frame_vy_ = r.get_double("frame_vy");
+    frame_bottom_ = r.get_double("frame_bottom");
+    if (!std::isfinite(frame_vy_) || !std::isfinite(frame_bottom_))
+        throw InputError(r.path() + ": the neighbour list's frame (frame_vy, frame_bottom) is not finite");
     for (int k = 0; k < 4; ++k) {
         r.array(near_wall_names[k], near_wall_[k]);
         // Ascending disk indices, as find_near_walls() writes them.

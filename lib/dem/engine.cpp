@@ -64,11 +64,12 @@ namespace {
 constexpr double escape_height_diameters = 1000;
 // The neighbour list's skins (neighbours.hpp): each disk's is a floor plus
 // the distance it covers in a horizon of steps at its speed at the build,
-// capped; the floor covers disks at rest that are set moving. The cap sets
-// the columns' width and how far the bottom may move between builds
-// (find_near_walls). Measured in the paper's scene (docs/performance.md):
-// a build every ~11 steps instead of ~6 with one skin of 0.25 d for all, the
-// list as long.
+// relative to the list's frame, capped; the floor covers disks at rest that
+// are set moving. The cap sets the columns' width and how far the frame
+// may part from the bottom between builds (find_near_walls). Measured in
+// the paper's scene (docs/performance.md): a build every ~11 steps instead
+// of ~6 with one skin of 0.25 d for all, the list as long (session 5);
+// relative to the frame, a fifth shorter still (session 14).
 constexpr double default_skin_floor_diameters = 0.05;
 constexpr double default_skin_horizon_steps = 10;
 constexpr double skin_cap_diameters = 0.5;
@@ -122,8 +123,9 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 //
 // Kick and drift both components, predict the end-of-step velocity v + a dt
 // for the dashpots (second order, where the half-step velocity is first),
-// and, in the same sweep, whether some disk moved far enough from (x0, y0)
-// to ask for a rebuild of the neighbour list (Neighbours::displaced).
+// and, in the same sweep, whether some disk moved far enough from (x0, y0),
+// relative to the list's frame risen by frame_dy, to ask for a rebuild of
+// the neighbour list (Neighbours::displaced).
 // Kicks = 2 gives first the last step's closing half kick, which uses the
 // same accelerations: one sweep where there were two, the same operations
 // in the same order (Engine::run_impl). It is their last use before the
@@ -137,7 +139,7 @@ VT_CLONES bool kick_drift_predict(std::size_t n, double h, double dt, double* __
                                   double* __restrict ay, double* __restrict px, double* __restrict py,
                                   double* __restrict w, double* __restrict alpha, double* __restrict wp,
                                   const double* __restrict x0, const double* __restrict y0,
-                                  const double* __restrict limit2) {
+                                  const double* __restrict limit2, double frame_dy) {
     std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
         if constexpr (Kicks == 2) vx[k] += h * ax[k];
@@ -156,9 +158,22 @@ VT_CLONES bool kick_drift_predict(std::size_t n, double h, double dt, double* __
             wp[k] = w[k] + h * alpha[k];
             alpha[k] = 0;
         }
-        moved |= Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
+        moved |= Neighbours::displaced(x[k] - x0[k], (y[k] - y0[k]) - frame_dy, limit2[k]);
     }
     return moved != 0;
+}
+// The mean of v[0 .. n-1] (0 for none), in eight partial sums that GCC
+// keeps in one vector register, where one running sum would be a chain of
+// dependent additions; compiled for AVX2 and AVX-512 too, as the sweeps.
+VT_CLONES double mean_of(std::size_t n, const double* __restrict v) {
+    double part[8] = {};
+    std::size_t k = 0;
+    for (; k + 8 <= n; k += 8)
+        for (std::size_t l = 0; l < 8; ++l) part[l] += v[k + l];
+    double sum = 0;
+    for (; k < n; ++k) sum += v[k];
+    for (const double p : part) sum += p;
+    return n > 0 ? sum / static_cast<double>(n) : 0;
 }
 VT_CLONES void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
     for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
@@ -390,28 +405,30 @@ void Engine::prepare() {
 
 void Engine::start_lists() {
     nb_.configure(n_, 2 * max_radius_, skin_cap_, scene_.width, scene_.friction());
-    // The bottom moves at most A omega dt per step: rebuild before it can
-    // have moved the largest skin (find_near_walls).
-    const double steps = skin_cap_ / (std::fabs(scene_.amplitude * scene_.omega) * scene_.dt);
-    bottom_steps_ = steps < 1e15 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(steps)) : INT64_MAX;
     const std::size_t bad = build_lists();
     if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
     find_near_walls();
     stats_.rebuilds = nb_.builds();
 }
 
-void Engine::list_skins(double* __restrict skin) const {
-    // Each disk's skin from its speed (the half-step velocity, in the step
-    // loop): floor + horizon |v|, which Neighbours caps at skin_cap_ (a NaN
-    // speed gives a NaN skin, which it makes 0).
+double Engine::list_skins(double* __restrict skin) const {
+    // The frame rises at the disks' mean vertical velocity, and each disk's
+    // skin is from its speed relative to it (the half-step velocities, in
+    // the step loop): floor + horizon |v - (0, frame)|, which Neighbours
+    // caps at skin_cap_ (a NaN speed gives a NaN skin, which it makes 0,
+    // and a NaN frame a rebuild at every step, whose check_state() fails).
     const double* __restrict vx = s_.vx.data();
     const double* __restrict vy = s_.vy.data();
+    const double frame = mean_of(n_, vy);
     const double floor = skin_floor_, horizon = skin_horizon_;
-    for (std::size_t k = 0; k < n_; ++k) skin[k] = floor + horizon * std::sqrt(vx[k] * vx[k] + vy[k] * vy[k]);
+    for (std::size_t k = 0; k < n_; ++k)
+        skin[k] = floor + horizon * std::sqrt(vx[k] * vx[k] + (vy[k] - frame) * (vy[k] - frame));
+    return frame;
 }
 
 std::size_t Engine::build_lists() {
-    list_skins(skins_.data());
+    frame_vy_ = list_skins(skins_.data());
+    frame_bottom_ = bottom();
     return nb_.build(s_.x.data(), s_.y.data(), skins_.data());
 }
 
@@ -427,10 +444,11 @@ void Engine::set_skin(double floor_diameters, double horizon_steps) {
 }
 
 void Engine::find_near_walls() {
-    // A disk's gap to a wall changes between builds by at most its skin
-    // (the list's criterion) and, for the bottom and lid, the largest skin,
-    // which bounds how far they move (bottom_steps_); the side walls do not
-    // move across.
+    // A disk moves at most its skin between builds relative to the list's
+    // frame (the list's criterion), which does not move sideways, so its gap
+    // to a side wall changes by at most its skin. Its gap to the bottom and
+    // lid changes by at most its skin plus how far the frame has parted from
+    // the bottom, which the step loop keeps below the cap (run_impl).
     steps_since_build_ = 0;
     const double yb = bottom(), lid = scene_.lid, cap = skin_cap_;
     const double* skin = nb_.skin();
@@ -566,14 +584,21 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     half_kick_owed_ = false;
     for (std::int64_t step = 0; step < steps; ++step) {
         const bool first = step == 0 && !owed;
+        // The list's frame rises at frame_vy_ from the last build: its rise
+        // after this step's drift.
+        const double frame_dy = frame_vy_ * (static_cast<double>(steps_since_build_ + 1) * dt);
         const bool moved =
             first ? kick_drift_predict<1, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
-                                                    nb_.y0(), nb_.trigger2())
+                                                    nb_.y0(), nb_.trigger2(), frame_dy)
                   : kick_drift_predict<2, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
-                                                    nb_.y0(), nb_.trigger2());
+                                                    nb_.y0(), nb_.trigger2(), frame_dy);
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
-        if (++steps_since_build_ >= bottom_steps_ || moved) {
+        ++steps_since_build_;
+        // Rebuilt too before the frame has parted from the bottom (and lid)
+        // by the cap, the wall candidates' margin (find_near_walls); a NaN
+        // rebuilds.
+        if (moved || !(std::fabs(frame_dy - (bottom() - frame_bottom_)) < skin_cap_)) {
             const std::size_t bad = build_lists();
             if (bad != Neighbours::all_finite) fail(bad, "non-finite position (NaN): the integration blew up");
             check_state();

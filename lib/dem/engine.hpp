@@ -62,15 +62,17 @@ public:
 
     // The neighbour list's skins (neighbours.hpp): each disk's is
     // floor_diameters (of the largest disk; default 0.05) plus the distance
-    // it covers at its speed in horizon_steps steps (default 10), at most
+    // it covers at its speed relative to the list's frame in horizon_steps
+    // steps (default 10), at most
     // 0.5 diameters or the floor. The trajectory does not depend on them;
     // for tests and benchmarks. Call before the first run(): it drops the
     // tangential springs of pairs (not of walls).
     void set_skin(double floor_diameters, double horizon_steps);
     // The skins a list build now would give disks 0 .. n-1, before the
     // list caps them at skin_cap() (a length), and that cap (bench-kernels:
-    // lists built as the engine builds them).
-    void list_skins(double* skin) const;
+    // lists built as the engine builds them). Returns the vertical velocity
+    // of the frame they are relative to (neighbours.hpp): the disks' mean.
+    double list_skins(double* skin) const;
     double skin_cap() const { return skin_cap_; }
 
     // How run() leaves the velocities and spins. `whole`: at the last
@@ -186,10 +188,11 @@ private:
     // The bottom's position and velocity at time bottom_t_ (move_bottom()).
     mutable double bottom_t_ = NAN, bottom_y_ = 0, bottom_v_ = 0;
     // Disks near the left, right, bottom and lid walls at the last list
-    // build, the steps since, and the most steps before the bottom could
-    // have moved the largest skin.
+    // build, the steps since, and the list's frame (neighbours.hpp): its
+    // vertical velocity and the bottom's height at the build.
     std::vector<std::uint32_t> near_wall_[4];
-    std::int64_t steps_since_build_ = 0, bottom_steps_ = 0;
+    std::int64_t steps_since_build_ = 0;
+    double frame_vy_ = 0, frame_bottom_ = 0;
     // The skins' floor and cap (lengths) and horizon (time), and scratch
     // for the skins of a build.
     double skin_floor_ = 0, skin_cap_ = 0, skin_horizon_ = 0;

@@ -54,12 +54,14 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
 
 namespace {
 
-// Whether some disk k moved more than sqrt(limit2[k]). Restrict parameters
-// so that it needs no alias check.
+// Whether some disk k moved more than sqrt(limit2[k]) relative to the frame
+// risen by frame_dy. Restrict parameters so that it needs no alias check.
 bool some_moved(std::size_t n, const double* __restrict x, const double* __restrict y,
-                const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2) {
+                const double* __restrict x0, const double* __restrict y0, const double* __restrict limit2,
+                double frame_dy) {
     std::uint64_t moved = 0;
-    for (std::size_t k = 0; k < n; ++k) moved |= Neighbours::displaced(x[k] - x0[k], y[k] - y0[k], limit2[k]);
+    for (std::size_t k = 0; k < n; ++k)
+        moved |= Neighbours::displaced(x[k] - x0[k], (y[k] - y0[k]) - frame_dy, limit2[k]);
     return moved != 0;
 }
 
@@ -108,9 +110,9 @@ VT_CLONES double clamp_skins(std::size_t n, const double* __restrict skin, doubl
 
 }  // namespace
 
-std::size_t Neighbours::update(const double* x, const double* y, const double* skin) {
-    return !built_ || some_moved(n_, x, y, x0_.data(), y0_.data(), trigger2_.data()) ? build(x, y, skin)
-                                                                                          : all_finite;
+std::size_t Neighbours::update(const double* x, const double* y, const double* skin, double frame_dy) {
+    return !built_ || some_moved(n_, x, y, x0_.data(), y0_.data(), trigger2_.data(), frame_dy) ? build(x, y, skin)
+                                                                                                    : all_finite;
 }
 
 void Neighbours::sort_into_columns(const double* x, const double* y) {

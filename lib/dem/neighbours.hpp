@@ -13,17 +13,30 @@
 // since the last build. A pair left out was at least cutoff + s_i + s_j
 // apart and each has moved at most its skin, so it is still beyond the
 // cutoff. The skins are the caller's (Engine: a floor plus how far each disk
-// goes in a few steps at its speed): a fast disk gets a wide one and a disk
-// at rest a narrow one, so the list is rebuilt when the fast disks have
-// travelled their skins, not when the fastest has travelled everyone's,
-// with about as many pairs listed as one skin for all. (With one skin, the
-// fastest disk set the rate, every ~6 steps in the paper's scene; measuring
-// displacements from the bed's mean motion saved under 5 % of the builds.)
+// goes in a few steps at its speed relative to the frame below): a fast
+// disk gets a wide one and a disk at rest a narrow one, so the list is
+// rebuilt when the fast disks have travelled their skins, not when the
+// fastest has travelled everyone's, with about as many pairs listed as one
+// skin for all. (With one skin, the fastest disk set the rate, every ~6
+// steps in the paper's scene, and measuring displacements from the bed's
+// mean motion saved under 5 % of the builds: the fastest disk moves fast
+// relative to the bed too. With a skin per disk the frame pays through the
+// skins: a fifth fewer pairs listed.)
 //
 // The list is in canonical order: which pairs it holds beyond those in
 // contact depends on when it was built and on the skins, but pairs out of
 // contact add no force, so the force sums, and the trajectory, do not
 // depend on the skins or on when the list was rebuilt.
+//
+// Displacements are measured in a frame of the caller's: each disk's from
+// its position at the build plus a vertical offset common to all disks
+// (frame_dy, the frame's rise since the build). The guarantee holds for any
+// offset, chosen afresh at every check: a pair's separation changes by the
+// difference of its two displacements, in which the common offset cancels.
+// The engine's frame rises at the bed's mean vertical velocity at the build
+// (Engine::list_skins): the bed rides the shaken bottom at up to 25 d per
+// time unit, and in the lab frame that common motion set every disk's skin
+// (docs/performance.md, session 14).
 //
 // With friction each pair carries its tangential displacement xi, handed
 // over to the same pair in the rebuilt list.
@@ -46,12 +59,14 @@ public:
 
     static constexpr std::size_t all_finite = static_cast<std::size_t>(-1);
     // Rebuilds, with the skins `skin` (one per disk, clamped to [0, max_skin]), when
-    // some disk has moved beyond its skin (a non-finite position always asks
+    // some disk has moved beyond its skin, relative to the frame risen by
+    // frame_dy since the last build (a non-finite position always asks
     // for a build). Returns the index of a disk with a non-finite position,
     // or all_finite. The integrator measures the displacements itself, in
     // its drift (Engine::run), and calls build().
-    std::size_t update(const double* x, const double* y, const double* skin);
-    // 1 if a disk displaced by (dx, dy) since the last build asks for a
+    std::size_t update(const double* x, const double* y, const double* skin, double frame_dy = 0);
+    // 1 if a disk displaced by (dx, dy) since the last build (relative to
+    // the frame: dy less the frame's rise) asks for a
     // rebuild, its trigger2() being limit2, else 0: an integer of the
     // doubles' width, whose OR over the disks GCC vectorises freely (a sum
     // of doubles it must add lane by lane, in order: a chain of dependent

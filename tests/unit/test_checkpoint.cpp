@@ -11,6 +11,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -197,8 +199,18 @@ TEST_CASE("checkpoint: a restored engine continues bit for bit", "[checkpoint]")
         w.commit(path);
         vt::Engine b(c.scene, c.forced);
         b.restore(vt::CheckpointReader(path, "dem"));
-        a.run(2001);
-        b.run(2001);
+        // The list is rebuilt at the same steps: what decides a rebuild
+        // (the reference positions, the skins, the list's frame) was
+        // restored too, though the trajectory would not show it.
+        int apart = 0;
+        for (int step = 0; step < 400; ++step) {
+            a.run(1);
+            b.run(1);
+            apart += a.stats().rebuilds != b.stats().rebuilds;
+        }
+        CHECK(apart == 0);
+        a.run(1601);
+        b.run(1601);
         vt_test::check_same_state(a, b);
     }
 }
@@ -234,6 +246,43 @@ TEST_CASE("checkpoint: an engine of another scene refuses the checkpoint", "[che
     w.commit(path);
     vt::Engine fewer(vt_test::paper_scene("uniform", {"particles.count=60"}));
     CHECK_THROWS_WITH(fewer.restore(vt::CheckpointReader(path, "dem")), Contains(path) && Contains("expected 60"));
+}
+
+TEST_CASE("checkpoint: an engine refuses a checkpoint without the list's frame, or with a non-finite one",
+          "[checkpoint]") {
+    // The checkpoint of a build from before the frame (no frame_vy line),
+    // and one whose frame is nan, with their checksums made right again
+    // (FNV-1a 64 of every byte before the checksum line, the format's
+    // spec): refused, naming the file and what is wrong.
+    TempDir dir;
+    const vt::Scene scene = vt_test::paper_scene("uniform");
+    const std::string path = dir.file("c");
+    vt::Engine a(scene);
+    a.run(100);
+    vt::CheckpointWriter w("dem");
+    a.save(w);
+    w.commit(path);
+    const std::string bytes = slurp(path);
+    const std::size_t at = bytes.find("\nframe_vy ") + 1, end = bytes.find('\n', at) + 1;
+    REQUIRE(at > 0);
+    auto rewritten = [&](const std::string& line) {  // the frame_vy line replaced by `line`
+        const std::string body = bytes.substr(0, at) + line + bytes.substr(end, bytes.size() - 26 - end);
+        std::uint64_t h = 0xcbf29ce484222325ull;
+        for (const char c : body) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+        char sum[17];
+        std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(h));
+        const std::string out = dir.file("rewritten-" + std::to_string(line.size()));
+        spit(out, body + "checksum " + sum + "\n");
+        return out;
+    };
+    vt::Engine b(scene);
+    // The rewriting itself keeps a checkpoint whole: the same line back is read.
+    REQUIRE_NOTHROW(b.restore(vt::CheckpointReader(rewritten(bytes.substr(at, end - at)), "dem")));
+    const std::string old = rewritten("");
+    CHECK_THROWS_WITH(b.restore(vt::CheckpointReader(old, "dem")), Contains(old) && Contains("no 'frame_vy' line"));
+    const std::string nan = rewritten("frame_vy nan\n");
+    CHECK_THROWS_WITH(b.restore(vt::CheckpointReader(nan, "dem")), Contains(nan) && Contains("frame") &&
+                                                                       Contains("not finite"));
 }
 
 TEST_CASE("checkpoint: a restored cell counter counts on as if never stopped", "[checkpoint]") {

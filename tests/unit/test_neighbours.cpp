@@ -5,7 +5,8 @@
 //    were missing from the list would lack its force.
 // 2. Neighbours itself, driven by random motion: every pair closer than the
 //    cutoff is listed, in canonical order, after every update, whether or
-//    not it rebuilt; the tangential history of a pair survives a rebuild.
+//    not it rebuilt, with displacements in any frame; the tangential
+//    history of a pair survives a rebuild.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -179,6 +180,85 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
         CHECK(malformed == 0);
         CHECK(nb.builds() < 2000);  // it does not rebuild at every step
     }
+}
+
+TEST_CASE("neighbours: in any frame the list stays complete; in the bed's it is rebuilt far less often",
+          "[dem][neighbours]") {
+    // A dense bed that rides up and down as one, up to 0.1 cutoffs per
+    // update (the paper's bed rides its bottom at up to 25 d per time unit,
+    // 0.02 d per step), while each disk jiggles by up to 0.005. Every disk's
+    // skin is 0.1. Displacements measured in the lab (frame_dy = 0), in the
+    // bed's frame (frame_dy = the bed's rise since the last build) and in a
+    // frame that jumps at random (any common offset keeps the guarantee,
+    // neighbours.hpp): every pair closer than the cutoff is listed after
+    // every update in all three. In the lab the common motion alone passes
+    // the skin within a few updates; in the bed's frame the jiggle needs
+    // hundreds.
+    const std::size_t n = 120;
+    const double width = 11, cutoff = 1, max_skin = 0.3;
+    enum Frame { lab, bed, random_jumps };
+    auto run = [&](Frame frame, std::int64_t& missing, std::int64_t& checks) {
+        vt::Rng rng(7);
+        std::vector<double> x(n), y(n), skin(n, 0.1);
+        for (std::size_t k = 0; k < n; ++k) {
+            x[k] = width * rng.uniform();
+            y[k] = 8.8 * rng.uniform();
+        }
+        vt::Neighbours nb;
+        nb.configure(n, cutoff, max_skin, width, false);
+        REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+        double rise = 0;  // the bed's since the last build
+        for (int step = 0; step < 2000; ++step) {
+            const double common = 0.1 * std::sin(2 * M_PI * step / 100.0);
+            for (std::size_t k = 0; k < n; ++k) {
+                x[k] += 0.005 * (rng.uniform() - 0.5);
+                y[k] += common + 0.005 * (rng.uniform() - 0.5);
+            }
+            rise += common;
+            const double frame_dy = frame == lab ? 0 : frame == bed ? rise : 10 * (rng.uniform() - 0.5);
+            const std::int64_t before = nb.builds();
+            REQUIRE(nb.update(x.data(), y.data(), skin.data(), frame_dy) == vt::Neighbours::all_finite);
+            if (nb.builds() != before) rise = 0;
+            std::vector<char> listed(n * n, 0);
+            for (std::size_t p = 0; p < nb.pairs(); ++p) listed[nb.first()[p] * n + nb.second()[p]] = 1;
+            for (std::uint32_t i = 0; i < n; ++i)
+                for (std::uint32_t j = i + 1; j < n; ++j)
+                    if (std::hypot(x[j] - x[i], y[j] - y[i]) < cutoff) {
+                        ++checks;
+                        missing += !listed[i * n + j];
+                    }
+        }
+        return nb.builds();
+    };
+    std::int64_t builds[3], missing[3] = {}, checks[3] = {};
+    for (const Frame f : {lab, bed, random_jumps}) builds[f] = run(f, missing[f], checks[f]);
+    INFO("builds: lab " << builds[lab] << ", bed " << builds[bed] << ", random jumps " << builds[random_jumps]);
+    for (const Frame f : {lab, bed, random_jumps}) {
+        CHECK(checks[f] > 100000);
+        CHECK(missing[f] == 0);
+    }
+    CHECK(builds[lab] > 500);            // the common motion passes the skin every few updates
+    CHECK(10 * builds[bed] < builds[lab]);
+}
+
+TEST_CASE("neighbours: the engine measures displacements in the bed's frame", "[dem][neighbours]") {
+    // 49 disks 1.4 d apart, all rising at 20 d per time unit, without
+    // gravity, contacts or a moving bottom: no disk moves relative to the
+    // bed's frame, so the list is rebuilt only when the frame has parted
+    // from the bottom by the skins' cap, 0.5 d (the wall candidates'
+    // margin): every ceil(0.5 / (20 dt)) = 31 steps, 3 times in 100 steps.
+    // Measured in the lab, each disk's skin would be 0.05 d + 10 steps at
+    // 20 d per time unit, 0.21 d, passed every 14 steps: 7 builds.
+    const vt::Scene scene =
+        vt_test::paper_scene("uniform", {"gravity.g=0", "drive.amplitude=0", "particles.count=49", "friction.mu=0"});
+    REQUIRE(std::ceil(0.5 / (20 * scene.dt)) == 31);
+    vt::Engine e(scene);
+    for (std::size_t k = 0; k < 49; ++k) e.place(k, 1.3 + 1.4 * (k % 7), 2 + 1.4 * (k / 7), 0, 20);
+    e.prepare();
+    const std::int64_t before = e.stats().rebuilds;
+    e.run(100);
+    CHECK(e.stats().rebuilds - before == 3);
+    CHECK(e.stats().max_overlap == 0);  // nothing touched
 }
 
 TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep does", "[dem][neighbours]") {
