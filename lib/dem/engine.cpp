@@ -175,6 +175,14 @@ VT_CLONES double mean_of(std::size_t n, const double* __restrict v) {
     for (const double p : part) sum += p;
     return n > 0 ? sum / static_cast<double>(n) : 0;
 }
+// Each disk's skin from its speed relative to the list's frame (rising at
+// `frame`): floor + horizon |v - (0, frame)|. Cloned, as the sweeps: the
+// baseline's square roots are two at a time.
+VT_CLONES void speed_skins(std::size_t n, const double* __restrict vx, const double* __restrict vy, double frame,
+                           double floor, double horizon, double* __restrict skin) {
+    for (std::size_t k = 0; k < n; ++k)
+        skin[k] = floor + horizon * std::sqrt(vx[k] * vx[k] + (vy[k] - frame) * (vy[k] - frame));
+}
 VT_CLONES void kick(std::size_t n, double h, double* __restrict v, const double* __restrict a) {
     for (std::size_t k = 0; k < n; ++k) v[k] += h * a[k];
 }
@@ -417,12 +425,8 @@ double Engine::list_skins(double* __restrict skin) const {
     // the step loop): floor + horizon |v - (0, frame)|, which Neighbours
     // caps at skin_cap_ (a NaN speed gives a NaN skin, which it makes 0,
     // and a NaN frame a rebuild at every step, whose check_state() fails).
-    const double* __restrict vx = s_.vx.data();
-    const double* __restrict vy = s_.vy.data();
-    const double frame = mean_of(n_, vy);
-    const double floor = skin_floor_, horizon = skin_horizon_;
-    for (std::size_t k = 0; k < n_; ++k)
-        skin[k] = floor + horizon * std::sqrt(vx[k] * vx[k] + (vy[k] - frame) * (vy[k] - frame));
+    const double frame = mean_of(n_, s_.vy.data());
+    speed_skins(n_, s_.vx.data(), s_.vy.data(), frame, skin_floor_, skin_horizon_, skin);
     return frame;
 }
 

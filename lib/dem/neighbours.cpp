@@ -17,6 +17,7 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     columns_ = std::max(1, static_cast<int>(std::floor(width / (cutoff + 2 * max_skin))));
     history_ = history;
     wide_window_ = wide_sweep_window();
+    wide_carry_ = wide_spring_carry();
     built_ = false;  // builds_ goes on: it counts over the list's life
     x0_.assign(n, 0);
     y0_.assign(n, 0);
@@ -49,6 +50,7 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
         old_first_.reserve(12 * n);
         old_second_.reserve(12 * n);
         old_xi_.reserve(12 * n);
+        carry_scratch_.assign(12 * n + 8, 0);
     }
 }
 
@@ -227,16 +229,17 @@ void Neighbours::sort_pairs() {
 }
 
 void Neighbours::carry_history() {
-    // Old and new lists are both in (first, second) order: one merge walk,
-    // advanced without a data-dependent branch.
+    // Right after sort_pairs(), whose counts of the pairs by first disk now
+    // end each disk's run.
     const std::size_t m = first_.size(), old = old_first_.size();
     xi_.assign(m, 0);
-    for (std::size_t p = 0, q = 0; p < m && q < old;) {
-        const std::uint64_t a = (std::uint64_t{first_[p]} << 32) | second_[p];
-        const std::uint64_t b = (std::uint64_t{old_first_[q]} << 32) | old_second_[q];
-        xi_[p] = a == b ? old_xi_[q] : xi_[p];
-        p += a <= b;
-        q += b <= a;
+    const SpringLists l{first_.data(), second_.data(), counts_.data(), m,
+                        old_first_.data(), old_second_.data(), old_xi_.data(), old};
+    if (wide_carry_) {
+        if (carry_scratch_.size() < old + 8) carry_scratch_.resize(2 * old + 8);
+        wide_carry_(l, carry_scratch_.data(), xi_.data());
+    } else {
+        carry_springs_walk(l, xi_.data());
     }
 }
 

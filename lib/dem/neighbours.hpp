@@ -39,10 +39,11 @@
 // (docs/performance.md, session 14).
 //
 // With friction each pair carries its tangential displacement xi, handed
-// over to the same pair in the rebuilt list.
+// over to the same pair in the rebuilt list (springs.hpp).
 #include <cstdint>
 #include <vector>
 
+#include "dem/springs.hpp"
 #include "dem/sweep.hpp"
 
 namespace vt {
@@ -96,6 +97,12 @@ public:
         wide_window_ = on ? wide_sweep_window() : nullptr;
         return wide_window_ != nullptr;
     }
+    // Likewise whether a rebuild carries the springs by runs, sixteen at a
+    // time (springs.hpp), or by the merge walk.
+    bool use_wide_carry(bool on) {
+        wide_carry_ = on ? wide_spring_carry() : nullptr;
+        return wide_carry_ != nullptr;
+    }
 
     // The list, its springs, the reference positions, the skins and the sort order, to
     // a checkpoint and back (lib/dem/checkpoint.cpp); restore() after the
@@ -116,6 +123,7 @@ private:
     int columns_ = 1;
     bool history_ = false;
     SweepWindow wide_window_ = nullptr;  // the wide sweep, or nullptr: one candidate at a time
+    SpringCarry wide_carry_ = nullptr;   // the springs carried by runs, or nullptr: the merge walk
     std::int64_t builds_ = 0;
     bool built_ = false;  // since the last configure(): update() builds first if not
     std::vector<std::uint32_t> first_, second_;
@@ -134,7 +142,7 @@ private:
     // previous list.
     std::vector<std::uint32_t> swept_first_, swept_second_, counts_, sorted_first_, sorted_second_;
     std::size_t swept_ = 0;
-    std::vector<std::uint32_t> old_first_, old_second_;
+    std::vector<std::uint32_t> old_first_, old_second_, carry_scratch_;
     std::vector<double> old_xi_;
 };
 

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -311,6 +312,62 @@ TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep do
     }
     INFO(pairs << " pairs in " << states << " states");
     CHECK(pairs > 100 * states);  // the beds are dense enough to test something
+}
+
+TEST_CASE("neighbours: the springs carried by runs are the merge walk's, bit for bit", "[dem][neighbours]") {
+    // Two lists with history over the same random beds, one carrying the
+    // springs by runs (springs.hpp, where the CPU has AVX-512), one by the
+    // merge walk. Before each rebuild every pair gets the same spring in
+    // both, +0, -0 or not zero; the disks then move so that pairs leave and
+    // join the list. Dense beds give runs longer than one block of sixteen.
+    vt::Neighbours wide, walk;
+    std::int64_t carried = 0, differing = 0;
+    std::size_t longest = 0;
+    for (const double area : {1.0, 0.25}) {
+        const std::size_t n = 200;
+        const double width = 11, cutoff = 1.0, max_skin = 0.3;
+        vt::Rng rng(static_cast<std::uint64_t>(area * 100));
+        std::vector<double> x(n), y(n), skin(n);
+        const double height = static_cast<double>(n) * area / width;
+        for (std::size_t k = 0; k < n; ++k) {
+            x[k] = width * rng.uniform();
+            y[k] = height * rng.uniform();
+            skin[k] = max_skin * rng.uniform();
+        }
+        wide.configure(n, cutoff, max_skin, width, true);
+        walk.configure(n, cutoff, max_skin, width, true);
+        if (!wide.use_wide_carry(true)) WARN("this CPU has no AVX-512: both lists carry by the merge walk");
+        REQUIRE_FALSE(walk.use_wide_carry(false));
+        REQUIRE(wide.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+        REQUIRE(walk.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+        for (int round = 0; round < 100; ++round) {
+            REQUIRE(wide.pairs() == walk.pairs());
+            for (std::size_t p = 0; p < wide.pairs(); ++p) {
+                const double u = rng.uniform();
+                wide.xi()[p] = walk.xi()[p] = u < 0.4 ? 0.0 : u < 0.5 ? -0.0 : u - 0.75;
+            }
+            for (std::size_t k = 0; k < n; ++k) {
+                x[k] += 0.1 * (rng.uniform() - 0.5);
+                y[k] += 0.1 * (rng.uniform() - 0.5);
+            }
+            REQUIRE(wide.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+            REQUIRE(walk.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+            REQUIRE(wide.pairs() == walk.pairs());
+            for (std::size_t p = 0, run = 0; p < wide.pairs(); ++p) {
+                std::uint64_t a, b;
+                std::memcpy(&a, &wide.xi()[p], sizeof a);
+                std::memcpy(&b, &walk.xi()[p], sizeof b);
+                differing += a != b;
+                carried += b != 0;
+                run = p > 0 && walk.first()[p] == walk.first()[p - 1] ? run + 1 : 1;
+                longest = std::max(longest, run);
+            }
+        }
+    }
+    INFO(carried << " springs carried, longest run " << longest);
+    CHECK(differing == 0);
+    CHECK(carried > 10000);
+    CHECK(longest > 16);
 }
 
 TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") {
