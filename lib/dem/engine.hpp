@@ -64,8 +64,9 @@ public:
     // floor_diameters (of the largest disk; default 0.05) plus the distance
     // it covers at its speed relative to the list's frame in horizon_steps
     // steps (default 10), at most 0.5 diameters or the floor. The
-    // trajectory does not depend on them; for tests and benchmarks. Call before the first run(): it drops the
-    // tangential springs of pairs (not of walls).
+    // trajectory does not depend on them; for tests and benchmarks. Call
+    // before the first run(): it drops the tangential springs of pairs (not
+    // of walls).
     void set_skin(double floor_diameters, double horizon_steps);
     // The skins a list build now would give disks 0 .. n-1, before the
     // list caps them at skin_cap() (a length), and that cap (bench-kernels:

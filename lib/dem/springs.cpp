@@ -30,9 +30,9 @@ void carry_springs_walk(const SpringLists& l, double* __restrict xi) {
 #ifdef VT_WIDE_SPRINGS
 namespace {
 
-__attribute__((target("avx512f,avx512vl,popcnt,bmi"))) void wide_carry(const SpringLists& l,
-                                                                      std::uint32_t* __restrict scratch,
-                                                                      double* __restrict xi) {
+__attribute__((target("avx512f,avx512vl,popcnt"))) void wide_carry(const SpringLists& l,
+                                                                  std::uint32_t* __restrict scratch,
+                                                                  double* __restrict xi) {
     const std::uint32_t* __restrict second = l.second;
     const std::uint32_t* __restrict run_end = l.run_end;
     const std::uint32_t* __restrict old_first = l.old_first;
@@ -62,7 +62,7 @@ __attribute__((target("avx512f,avx512vl,popcnt,bmi"))) void wide_carry(const Spr
             const __mmask16 in = end - a >= 16 ? 0xFFFF : static_cast<__mmask16>((1u << (end - a)) - 1);
             const __mmask16 hit = _mm512_mask_cmpeq_epi32_mask(in, _mm512_maskz_loadu_epi32(in, second + a), j);
             if (hit) {
-                xi[a + _tzcnt_u32(hit)] = old_xi[p];
+                xi[a + static_cast<unsigned>(__builtin_ctz(hit))] = old_xi[p];
                 break;
             }
         }
