@@ -128,34 +128,42 @@ VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __
 // the neighbour list (Neighbours::displaced).
 // Kicks = 2 gives first the last step's closing half kick, which uses the
 // same accelerations: one sweep where there were two, the same operations
-// in the same order (Engine::run_impl). It is their last use before the
-// step's forces are added into the same arrays (compute_forces), so the
-// sweep leaves them zero, in place of a fill of their own before the forces.
-// With friction (Spin) the spins w likewise, by the angular accelerations
-// alpha, predicted into wp, in the same sweep.
-template <int Kicks, bool Spin>
-VT_CLONES bool kick_drift_predict(std::size_t n, double h, double dt, double* __restrict x, double* __restrict y,
-                                  double* __restrict vx, double* __restrict vy, double* __restrict ax,
-                                  double* __restrict ay, double* __restrict px, double* __restrict py,
-                                  double* __restrict w, double* __restrict alpha, double* __restrict wp,
-                                  const double* __restrict x0, const double* __restrict y0,
+// in the same order (Engine::run_impl). The arrays then hold that step's
+// forces and torques, which the sweep turns into accelerations first, as
+// to_accelerations() does (the same operations: one sweep fewer per step).
+// It is their last use before the step's forces are added into the same
+// arrays (compute_forces), so the sweep leaves them zero, in place of a fill
+// of their own before the forces. With friction (Spin) the spins w
+// likewise, by the angular accelerations, predicted into wp, in the same
+// sweep.
+template <int Kicks, bool Spin, class S>
+VT_CLONES bool kick_drift_predict(std::size_t n, const S& sp, double g, double h, double dt, double* __restrict x,
+                                  double* __restrict y, double* __restrict vx, double* __restrict vy,
+                                  double* __restrict ax, double* __restrict ay, double* __restrict px,
+                                  double* __restrict py, double* __restrict w, double* __restrict alpha,
+                                  double* __restrict wp, const double* __restrict x0, const double* __restrict y0,
                                   const double* __restrict limit2, double frame_dy) {
+    const S view = sp;
     std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
-        if constexpr (Kicks == 2) vx[k] += h * ax[k];
-        vx[k] += h * ax[k];
+        const double im = view.inv_mass(k);
+        const double a_x = Kicks == 2 ? ax[k] * im : ax[k];
+        if constexpr (Kicks == 2) vx[k] += h * a_x;
+        vx[k] += h * a_x;
         x[k] += dt * vx[k];
-        px[k] = vx[k] + h * ax[k];
+        px[k] = vx[k] + h * a_x;
         ax[k] = 0;
-        if constexpr (Kicks == 2) vy[k] += h * ay[k];
-        vy[k] += h * ay[k];
+        const double a_y = Kicks == 2 ? ay[k] * im - g : ay[k];
+        if constexpr (Kicks == 2) vy[k] += h * a_y;
+        vy[k] += h * a_y;
         y[k] += dt * vy[k];
-        py[k] = vy[k] + h * ay[k];
+        py[k] = vy[k] + h * a_y;
         ay[k] = 0;
         if constexpr (Spin) {
-            if constexpr (Kicks == 2) w[k] += h * alpha[k];
-            w[k] += h * alpha[k];
-            wp[k] = w[k] + h * alpha[k];
+            const double a_w = Kicks == 2 ? alpha[k] * view.inv_inertia(k) : alpha[k];
+            if constexpr (Kicks == 2) w[k] += h * a_w;
+            w[k] += h * a_w;
+            wp[k] = w[k] + h * a_w;
             alpha[k] = 0;
         }
         moved |= Neighbours::displaced(x[k] - x0[k], (y[k] - y0[k]) - frame_dy, limit2[k]);
@@ -545,7 +553,7 @@ void Engine::with_variant(F&& f) {
 
 void Engine::dispatch_forces() {
     with_variant([this](auto species, auto friction, auto forcing) {
-        compute_forces<decltype(species), decltype(friction)::value, decltype(forcing)::value>(species);
+        compute_forces<decltype(species), decltype(friction)::value, decltype(forcing)::value>(species, true);
     });
 }
 
@@ -558,6 +566,12 @@ void Engine::run(std::int64_t steps, Velocities leave) {
 
 void Engine::settle() {
     if (!half_kick_owed_) return;
+    // The last step's forces and torques, left for the next step's sweep,
+    // to accelerations (run_impl).
+    with_variant([this](auto species, auto friction, auto) {
+        to_accelerations<decltype(friction)::value>(n_, species, scene_.g, s_.ax.data(), s_.ay.data(),
+                                                    s_.alpha.data());
+    });
     const double h = scene_.dt / 2;
     kick(n_, h, s_.vx.data(), s_.ax.data());
     kick(n_, h, s_.vy.data(), s_.ay.data());
@@ -573,7 +587,7 @@ void Engine::require_whole(const char* what) const {
 template <class S, bool Friction, bool Forcing>
 void Engine::run_impl(const S& sp, std::int64_t steps) {
     const std::size_t n = n_;
-    const double dt = scene_.dt, h = dt / 2;
+    const double dt = scene_.dt, h = dt / 2, g = scene_.g;
     double *x = s_.x.data(), *y = s_.y.data(), *vx = s_.vx.data(), *vy = s_.vy.data();
     double *ax = s_.ax.data(), *ay = s_.ay.data(), *px = vpx_.data(), *py = vpy_.data();
     double *w = s_.w.data(), *alpha = s_.alpha.data(), *wp = wp_.data();  // empty without friction
@@ -592,10 +606,10 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
         // after this step's drift.
         const double frame_dy = frame_vy_ * (static_cast<double>(steps_since_build_ + 1) * dt);
         const bool moved =
-            first ? kick_drift_predict<1, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
-                                                    nb_.y0(), nb_.trigger2(), frame_dy)
-                  : kick_drift_predict<2, Friction>(n, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp, nb_.x0(),
-                                                    nb_.y0(), nb_.trigger2(), frame_dy);
+            first ? kick_drift_predict<1, Friction>(n, sp, g, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp,
+                                                    nb_.x0(), nb_.y0(), nb_.trigger2(), frame_dy)
+                  : kick_drift_predict<2, Friction>(n, sp, g, h, dt, x, y, vx, vy, ax, ay, px, py, w, alpha, wp,
+                                                    nb_.x0(), nb_.y0(), nb_.trigger2(), frame_dy);
         ++s_.step;
         s_.t = static_cast<double>(s_.step) * dt;
         ++steps_since_build_;
@@ -608,7 +622,7 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
             check_state();
             find_near_walls();
         }
-        compute_forces<S, Friction, Forcing>(sp);
+        compute_forces<S, Friction, Forcing>(sp, false);
     }
     half_kick_owed_ = steps > 0 || owed;
     stats_.rebuilds = nb_.builds();
@@ -787,7 +801,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
 }
 
 template <class S, bool Friction, bool Forcing>
-void Engine::compute_forces(const S& sp) {
+void Engine::compute_forces(const S& sp, bool accelerations) {
     const std::size_t n = n_;
     const double* __restrict x = s_.x.data();
     const double* __restrict y = s_.y.data();
@@ -848,7 +862,7 @@ void Engine::compute_forces(const S& sp) {
         wall(k, y[k] + view.radius(k) - (yb + lid), 0, 1, vb, s_.xi_lid.data(), n + 3);
 
     if constexpr (Forcing) add_cell_forces(n, x, y, yb, scene_.grid, cell_force_.data(), cell_entry_.data(), fx, fy);
-    to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);
+    if (accelerations) to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);
     stats_.max_overlap = worst;
 }
 

@@ -82,7 +82,10 @@ public:
     // (the same operations in the same order: the same bits), or to
     // settle(). For a caller that reads only positions until then: dem's
     // frames without velocities, which are one sweep fewer per frame
-    // (docs/performance.md, session 12). While a kick is owed, state(),
+    // (docs/performance.md, session 12). While a kick is owed the
+    // accelerations' arrays hold the last step's forces and torques, which
+    // the next step's sweep or settle() turn into accelerations (session
+    // 15). While a kick is owed, state(),
     // energy(), save() and frame() with velocities throw std::logic_error;
     // place() and prepare() settle first.
     enum class Velocities { whole, owed };
@@ -137,8 +140,12 @@ private:
     void with_variant(F&& f);
     template <class S, bool Friction, bool Forcing>
     void run_impl(const S& sp, std::int64_t steps);
+    // The forces and torques of the current state, into the accelerations'
+    // arrays (which must be zero); with `accelerations`, divided by the
+    // masses and moments of inertia, gravity added. Without, as run_impl()
+    // leaves them for the next step's sweep or for settle().
     template <class S, bool Friction, bool Forcing>
-    void compute_forces(const S& sp);
+    void compute_forces(const S& sp, bool accelerations);
     template <class S, bool Friction>
     void pair_forces(const S& sp, double* fx, double* fy, double* tq, double& worst);
     void dispatch_forces();
