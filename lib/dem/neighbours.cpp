@@ -232,7 +232,10 @@ void Neighbours::carry_history() {
     // Right after sort_pairs(), whose counts of the pairs by first disk now
     // end each disk's run.
     const std::size_t m = first_.size(), old = old_first_.size();
-    xi_.assign(m, 0);
+    // Zeroed by a fill of a constant +0, which GCC makes a memset: assign()
+    // took its value by reference and stored it 16 bytes at a time.
+    xi_.resize(m);
+    std::fill(xi_.begin(), xi_.end(), 0.0);
     const SpringLists l{first_.data(), second_.data(), counts_.data(), m,
                         old_first_.data(), old_second_.data(), old_xi_.data(), old};
     if (wide_carry_) {
