@@ -593,8 +593,10 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
     double *w = s_.w.data(), *alpha = s_.alpha.data(), *wp = wp_.data();  // empty without friction
     xi_dt_ = dt;
     // Each step closes with a half kick by the new accelerations; it is
-    // merged into the next step's opening kick (kick_drift_predict<2>). The
-    // last step's is owed (run() pays it, or the next run()'s first step).
+    // merged into the next step's opening kick (kick_drift_predict<2>),
+    // which also turns the step's forces, left in the accelerations'
+    // arrays, into accelerations. The last step's is owed (run() pays it,
+    // or the next run()'s first step).
     // One owed from before is paid by the first step: a run that fails
     // midway owes nothing, its state that of the failed step, as before
     // kicks were owed.

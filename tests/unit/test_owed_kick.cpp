@@ -1,7 +1,9 @@
 // The closing half kick left owed between run() calls (Engine::Velocities):
 // 1. runs that leave it owed, paid by the next run or by settle(), give the
 //    bits of runs that pay it at once, in every variant of the step loop
-//    (friction or not, one species or two, external forces);
+//    (friction or not, one species or two, external forces), though the
+//    owing engine holds the last step's forces where the paying one holds
+//    accelerations (the next step's sweep or settle() divides them);
 // 2. while it is owed, whatever would read the velocities refuses, and
 //    positions, step and time are there to read;
 // 3. place() and prepare() pay it before they change the state.
