@@ -82,12 +82,11 @@ public:
     // (the same operations in the same order: the same bits), or to
     // settle(). For a caller that reads only positions until then: dem's
     // frames without velocities, which are one sweep fewer per frame
-    // (docs/performance.md, session 12). While a kick is owed the
+    // (docs/performance.md, session 12). While a kick is owed, the
     // accelerations' arrays hold the last step's forces and torques, which
     // the next step's sweep or settle() turn into accelerations (session
-    // 15). While a kick is owed, state(),
-    // energy(), save() and frame() with velocities throw std::logic_error;
-    // place() and prepare() settle first.
+    // 15), and state(), energy(), save() and frame() with velocities throw
+    // std::logic_error; place() and prepare() settle first.
     enum class Velocities { whole, owed };
     // Advances `steps` steps. Throws RuntimeFailure naming the step and the
     // particle on NaN, an overlap beyond scene.max_overlap, or a disk
