@@ -166,7 +166,7 @@ VT_CLONES bool kick_drift_predict(std::size_t n, const S& sp, double g, double h
             wp[k] = w[k] + h * a_w;
             alpha[k] = 0;
         }
-        moved |= Neighbours::displaced(x[k] - x0[k], (y[k] - y0[k]) - frame_dy, limit2[k]);
+        moved |= Neighbours::displaced(x[k], x0[k], y[k], y0[k], frame_dy, limit2[k]);
     }
     return moved != 0;
 }

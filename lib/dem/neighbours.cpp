@@ -63,7 +63,7 @@ bool some_moved(std::size_t n, const double* __restrict x, const double* __restr
                 double frame_dy) {
     std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k)
-        moved |= Neighbours::displaced(x[k] - x0[k], (y[k] - y0[k]) - frame_dy, limit2[k]);
+        moved |= Neighbours::displaced(x[k], x0[k], y[k], y0[k], frame_dy, limit2[k]);
     return moved != 0;
 }
 

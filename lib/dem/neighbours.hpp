@@ -66,15 +66,19 @@ public:
     // or all_finite. The integrator measures the displacements itself, in
     // its drift (Engine::run), and calls build().
     std::size_t update(const double* x, const double* y, const double* skin, double frame_dy = 0);
-    // 1 if a disk displaced by (dx, dy) since the last build (relative to
-    // the frame: dy less the frame's rise) asks for a
+    // 1 if a disk now at (x, y), at (x0, y0) at the last build, has moved
+    // far enough relative to the frame risen by frame_dy since to ask for a
     // rebuild, its trigger2() being limit2, else 0: an integer of the
     // doubles' width, whose OR over the disks GCC vectorises freely (a sum
     // of doubles it must add lane by lane, in order: a chain of dependent
     // additions in the integrator's sweep, docs/performance.md, session
     // 11). `!(d2 <= limit2)`: a NaN position counts too and forces
-    // the build that reports it (a running max would drop the NaN).
-    static std::uint64_t displaced(double dx, double dy, double limit2) { return !(dx * dx + dy * dy <= limit2); }
+    // the build that reports it (a running max would drop the NaN). The one
+    // test of update() and of the integrator's sweep (Engine::run).
+    static std::uint64_t displaced(double x, double x0, double y, double y0, double frame_dy, double limit2) {
+        const double dx = x - x0, dy = (y - y0) - frame_dy;
+        return !(dx * dx + dy * dy <= limit2);
+    }
     const double* x0() const { return x0_.data(); }  // positions at the last build
     const double* y0() const { return y0_.data(); }
     const double* skin() const { return skin_.data(); }          // each disk's skin at the last build

@@ -386,8 +386,11 @@ TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") 
     // The integrator measures the displacements itself (Engine::run): a NaN
     // counts as moved (Neighbours::displaced), and so asks for the build
     // that reports it.
-    CHECK(vt::Neighbours::displaced(std::nan(""), 0, 1) == 1);
-    CHECK(vt::Neighbours::displaced(0.1, 0.1, 1) == 0);
+    CHECK(vt::Neighbours::displaced(std::nan(""), 0, 0, 0, 0, 1) == 1);
+    CHECK(vt::Neighbours::displaced(0.1, 0, 0.1, 0, 0, 1) == 0);
+    // Measured relative to the frame: a disk risen with it has not moved.
+    CHECK(vt::Neighbours::displaced(0, 0, 2, 0, 2, 1) == 0);
+    CHECK(vt::Neighbours::displaced(0, 0, 2, 0, 0, 1) == 1);
 }
 
 TEST_CASE("neighbours: skins are clamped to [0, max_skin]", "[dem][neighbours]") {
