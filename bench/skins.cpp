@@ -1,9 +1,10 @@
 // bench-skins: what the neighbour list's skins cost (docs/performance.md,
 // session 5). For every floor:horizon setting (Engine::set_skin: each disk's
 // skin is floor diameters plus the distance it covers in horizon steps at
-// its speed relative to the bed's mean vertical velocity) it prints one row: ns per step of the scene (the fastest of the
-// rounds, the settings interleaved so that a machine whose speed drifts
-// favours none), the steps per list build, and the listed pairs per step.
+// its speed relative to the bed's mean vertical velocity) it prints one
+// row: ns per step of the scene (the fastest of the rounds, the settings
+// interleaved so that a machine whose speed drifts favours none), the
+// steps per list build, and the listed pairs per step.
 // The trajectory is the same for every setting (tests/unit/test_neighbours.cpp);
 // only the cost differs.
 #include <boost/program_options.hpp>

@@ -5,12 +5,12 @@
 // RunStats, the disks near each wall, the steps since the last list
 // build (find_near_walls) and the list's frame, and the neighbour list (its
 // pairs in their order, their tangential springs, the reference positions
-// of the last build, the sort order of the disks and the build count). Not saved, because the next step
-// recomputes it before reading it: the predicted velocities and spins, the
-// per-force spring increment and the build scratch. Not saved, because the
-// constructor rebuilds it from the scene, which the caller has checked is
-// the same: every per-disk and per-species constant and the forcing per
-// cell. The random generator is used only by initialise(), never by the
+// of the last build, the sort order of the disks and the build count). Not
+// saved, because the next step recomputes it before reading it: the
+// predicted velocities and spins, the per-force spring increment and the
+// build scratch. Not saved, because the constructor rebuilds it from the
+// scene, which the caller has checked is the same: every per-disk and
+// per-species constant and the forcing per cell. The random generator is used only by initialise(), never by the
 // step loop, so it has no state to save.
 #include <algorithm>
 #include <cmath>
