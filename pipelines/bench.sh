@@ -35,7 +35,7 @@ bin=${1%/} out=${2%/}
 shift 2
 scene=pipelines/scenes/uniform.ini
 [[ -r $scene ]] || die "$scene: not found (run from the source tree)"
-for t in dem cellify bedstats bench-dem bench-cellify; do
+for t in dem cellify bedstats bench-dem bench-cellify bench-clock; do
     [[ -x $bin/$t ]] || die "$bin/$t: missing (build first)"
 done
 all=(dem cellify pipe scaling memory cores campaign)
@@ -161,6 +161,19 @@ peer_pass() {
 }
 
 # ---------------------------------------------------------------- figures
+# The machine's speed on every CPU (bench-clock: dependent additions per
+# second, about the clock rate), before the figures and after them: this
+# virtual machine's speed drifts by tens of per cent within minutes, and a
+# figure missed in a slow call is told from a slower engine by these
+# (docs/performance.md).
+machine() {
+    local c
+    for c in $cpus; do
+        record "machine-$1-cpu$c" "$(on "$c" "$bin/bench-clock" | awk '$1 == "clock" { print $2 / 1e9 }')" \
+            "1e9 additions/s" -
+    done
+}
+
 # dem on the uniform scene, one core, binary stream to /dev/null every
 # sample_every steps (bench-dem: frictionless and mu = 0.5).
 fig_dem() {
@@ -414,11 +427,13 @@ lammps_trajectory() {
 }
 
 echo "bench: figures ${figures[*]}; LAMMPS: $lmp; $repeat passes of the short ones (indicative on a loaded machine)" >&2
+machine before
 for f in "${figures[@]}"; do
     case $f in
     lammps-check) fig_lammps_check ;;
     *) "fig_$f" ;;
     esac
 done
+machine after
 mv "$tsv.tmp" "$tsv"
 echo "bench: table $tsv" >&2
