@@ -10,7 +10,9 @@
 #   FIGURE: dem cellify pipe scaling memory cores campaign lammps-check
 #   default: all but lammps-check (the LAMMPS equivalence check, ~3 min);
 #   campaign (make -j2 against -j1 of the quick uniform campaign, ~12 min idle)
-#   is left out when BENCH_CAMPAIGN=0.
+#   is left out when BENCH_CAMPAIGN=0. Before the first figure and after the
+#   last, the machine's speed on every CPU (bench-clock: machine-before-cpuC,
+#   machine-after-cpuC).
 # Environment (defaults in brackets):
 #   LMP [lmp if on PATH]        the LAMMPS binary; none: no LAMMPS runs
 #   BENCH_CPU [0]               the CPU the one-core figures run on (dem and its
@@ -167,10 +169,11 @@ peer_pass() {
 # figure missed in a slow call is told from a slower engine by these
 # (docs/performance.md).
 machine() {
-    local c
+    local c rate
     for c in $cpus; do
-        record "machine-$1-cpu$c" "$(on "$c" "$bin/bench-clock" | awk '$1 == "clock" { print $2 / 1e9 }')" \
-            "1e9 additions/s" -
+        rate=$(on "$c" "$bin/bench-clock" | awk '$1 == "clock" { print $2 / 1e9 }')
+        [[ -n $rate ]] || die "$bin/bench-clock printed no rate"
+        record "machine-$1-cpu$c" "$rate" "1e9 additions/s" -
     done
 }
 
