@@ -10,8 +10,9 @@
 // predicted velocities and spins, the per-force spring increment and the
 // build scratch. Not saved, because the constructor rebuilds it from the
 // scene, which the caller has checked is the same: every per-disk and
-// per-species constant and the forcing per cell. The random generator is used only by initialise(), never by the
-// step loop, so it has no state to save.
+// per-species constant and the forcing per cell. The random generator is
+// used only by initialise(), never by the step loop, so it has no state to
+// save.
 #include <algorithm>
 #include <cmath>
 

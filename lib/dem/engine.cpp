@@ -102,17 +102,32 @@ VT_CLONES void add_cell_forces(
     }
 }
 
-// Forces and torques to accelerations, gravity last. Compiled for AVX2
-// too, like the integrator's sweeps below.
+// Disk k's force and torque as accelerations, gravity last: written once for
+// to_accelerations() and the integrator's sweep, which must give the same
+// bits.
+template <class S>
+inline double acceleration_x(const S& view, std::size_t k, double fx) {
+    return fx * view.inv_mass(k);
+}
+template <class S>
+inline double acceleration_y(const S& view, std::size_t k, double fy, double g) {
+    return fy * view.inv_mass(k) - g;
+}
+template <class S>
+inline double angular_acceleration(const S& view, std::size_t k, double tq) {
+    return tq * view.inv_inertia(k);
+}
+
+// Forces and torques to accelerations. Compiled for AVX2 too, like the
+// integrator's sweeps below.
 template <bool Friction, class S>
 VT_CLONES void to_accelerations(std::size_t n, const S& sp, double g, double* __restrict fx, double* __restrict fy,
                                 double* __restrict tq) {
     const S view = sp;
     for (std::size_t k = 0; k < n; ++k) {
-        const double im = view.inv_mass(k);
-        fx[k] *= im;
-        fy[k] = fy[k] * im - g;
-        if constexpr (Friction) tq[k] *= view.inv_inertia(k);
+        fx[k] = acceleration_x(view, k, fx[k]);
+        fy[k] = acceleration_y(view, k, fy[k], g);
+        if constexpr (Friction) tq[k] = angular_acceleration(view, k, tq[k]);
     }
 }
 
@@ -146,21 +161,20 @@ VT_CLONES bool kick_drift_predict(std::size_t n, const S& sp, double g, double h
     const S view = sp;
     std::uint64_t moved = 0;
     for (std::size_t k = 0; k < n; ++k) {
-        const double im = view.inv_mass(k);
-        const double a_x = Kicks == 2 ? ax[k] * im : ax[k];
+        const double a_x = Kicks == 2 ? acceleration_x(view, k, ax[k]) : ax[k];
         if constexpr (Kicks == 2) vx[k] += h * a_x;
         vx[k] += h * a_x;
         x[k] += dt * vx[k];
         px[k] = vx[k] + h * a_x;
         ax[k] = 0;
-        const double a_y = Kicks == 2 ? ay[k] * im - g : ay[k];
+        const double a_y = Kicks == 2 ? acceleration_y(view, k, ay[k], g) : ay[k];
         if constexpr (Kicks == 2) vy[k] += h * a_y;
         vy[k] += h * a_y;
         y[k] += dt * vy[k];
         py[k] = vy[k] + h * a_y;
         ay[k] = 0;
         if constexpr (Spin) {
-            const double a_w = Kicks == 2 ? alpha[k] * view.inv_inertia(k) : alpha[k];
+            const double a_w = Kicks == 2 ? angular_acceleration(view, k, alpha[k]) : alpha[k];
             if constexpr (Kicks == 2) w[k] += h * a_w;
             w[k] += h * a_w;
             wp[k] = w[k] + h * a_w;
