@@ -248,13 +248,34 @@ fig_pipe() {
     record pipe-ceiling-j1/j2 "$(mean <<< "$ceiling")" speed-up -
 }
 
+# The work of the timed part of a scaling run: its disk-disk and wall
+# contacts per disk and step and its steps per list build, from dem's
+# summaries of the last full and base runs in LOG (the same at every pass:
+# a run is deterministic), whose totals differ by the timed part.
+timed_work() {
+    grep '^dem: ' "$1" | tail -n 2 | awk '
+        { steps[NR] = $2
+          for (i = 3; i < NF; i++) {
+              if ($(i + 1) == "neighbour-list") builds[NR] = $i
+              if ($(i + 1) == "disk-disk") pairs[NR] = $i
+              if ($(i + 1) == "wall" && $(i + 2) == "contacts") walls[NR] = $i
+          } }
+        END {
+            d = steps[1] - steps[2]
+            if (NR != 2 || d <= 0 || builds[1] <= builds[2] || pairs[1] == "" || walls[1] == "") exit 1
+            printf "%.6g %.6g %.6g\n", (pairs[1] * steps[1] - pairs[2] * steps[2]) / d,
+                (walls[1] * steps[1] - walls[2] * steps[2]) / d, d / (builds[1] - builds[2])
+        }'
+}
+
 # Cost per particle-step for wider vessels of the same depth: width and
 # particle count scaled together (the lattice start has as many rows), the
-# grid widened with them. Each size does about the same work; the cost of a
+# grid widened with them. Each size does about the same work (what it does,
+# contacts and list builds, is recorded beside its cost); the cost of a
 # run after 2 time units of landing is the difference of two runs (with and
 # without the timed part), so neither start-up nor landing counts.
 fig_scaling() {
-    local n0 w0 ell n w steps sets first="" last="" ns t_full t_base r k
+    local n0 w0 ell n w steps sets first="" last="" ns t_full t_base r k pairs walls per_build
     local -a best
     n0=$(key particles.count) w0=$(key vessel.width) ell=$(key cells.ell)
     # The passes go round the sizes, so that a slow spell of the machine
@@ -279,6 +300,11 @@ fig_scaling() {
     for k in "${!sizes[@]}"; do
         ns=$(min <<< "${best[k]}")
         record "scaling-${sizes[k]}" "$ns" ns/particle-step -
+        read -r pairs walls per_build < <(timed_work "$out/logs/scaling-${sizes[k]}.log") ||
+            failed "reading the work of scaling-${sizes[k]}" "$out/logs/scaling-${sizes[k]}.log"
+        record "scaling-${sizes[k]}-contacts" "$pairs" disk-disk/disk-step -
+        record "scaling-${sizes[k]}-wall-contacts" "$walls" wall/disk-step -
+        record "scaling-${sizes[k]}-steps/build" "$per_build" steps -
         [[ -n $first ]] || first=$ns
         last=$ns
     done

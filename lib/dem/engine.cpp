@@ -733,13 +733,15 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
     // with and without friction.
     if constexpr (!S::per_pair) {
         if (by_records) {
-            for (std::size_t k = 0, q0 = 0; k < pairs;) {
+            std::size_t q0 = 0;
+            for (std::size_t k = 0; k < pairs;) {
                 const std::size_t c =
                     records_.touch(k, pairs, first, second, common.reach, Friction, xi, touching + q0, *batch_);
                 law_and_add(q0, c);
                 q0 += c;
             }
             worst = largest;
+            stats_.pair_contacts += static_cast<std::int64_t>(q0);
             return;
         }
     }
@@ -814,6 +816,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         }
     }
     worst = largest;
+    stats_.pair_contacts += static_cast<std::int64_t>(m);
 }
 
 template <class S, bool Friction, bool Forcing>
@@ -846,6 +849,7 @@ void Engine::compute_forces(const S& sp, bool accelerations) {
     const double side_v = scene_.side_walls_move ? vb : 0;
     const double width = scene_.width, lid = scene_.lid, wall_limit = scene_.max_wall_overlap;
     const S view = sp;  // a local, as in pair_forces
+    std::int64_t wall_contacts = 0;
     auto wall = [&](std::uint32_t k, double delta, double nx, double ny, double wvy, double* __restrict xis,
                     std::size_t id) {
         if (!(delta > 0)) {
@@ -853,6 +857,7 @@ void Engine::compute_forces(const S& sp, bool accelerations) {
             return;
         }
         if (delta >= wall_limit * view.diameter(k)) report_overlap(k, id, delta);
+        ++wall_contacts;
         const double r = view.radius(k);
         const NormalLaw law = view.wall(k);
         double cfx, cfy, ft;
@@ -880,6 +885,8 @@ void Engine::compute_forces(const S& sp, bool accelerations) {
     if constexpr (Forcing) add_cell_forces(n, x, y, yb, scene_.grid, cell_force_.data(), cell_entry_.data(), fx, fy);
     if (accelerations) to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);
     stats_.max_overlap = worst;
+    ++stats_.evaluations;
+    stats_.wall_contacts += wall_contacts;
 }
 
 void Engine::frame(float* out, bool velocities) const {

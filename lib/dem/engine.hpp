@@ -35,6 +35,11 @@ struct State {
 struct RunStats {
     double max_overlap = 0;       // largest overlap seen (length), disk-disk or disk-wall
     std::int64_t rebuilds = 0;    // neighbour-list builds since the engine was made (set_skin() included)
+    // Force evaluations (one a step, and one at each prepare()) since the
+    // engine was made, and the disk-disk and disk-wall contacts summed over
+    // them: what a step's work is made of (dem's summary, the bench's
+    // scaling figure). Not checkpointed: a resumed run counts its own.
+    std::int64_t evaluations = 0, pair_contacts = 0, wall_contacts = 0;
 };
 
 namespace detail {

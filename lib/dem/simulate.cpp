@@ -230,15 +230,20 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
     writer->flush();
     const double secs = progress.seconds();
     const std::int64_t steps = engine.step() - start_step;
+    // Contacts per disk and step: over the force evaluations, one a step.
+    const RunStats& stats = engine.stats();
+    const double disk_steps = static_cast<double>(stats.evaluations) * static_cast<double>(engine.size());
+    auto per_disk_step = [&](std::int64_t total) { return disk_steps > 0 ? static_cast<double>(total) / disk_steps : 0.0; };
     std::fprintf(stderr,
                  "%s: %lld steps (%lld equilibration), %lld frames, %.3g s wall, %.3g steps/s, "
-                 "largest overlap %.3g diameters, %lld neighbour-list builds\n",
+                 "largest overlap %.3g diameters, %lld neighbour-list builds, "
+                 "%.4g disk-disk and %.4g wall contacts per disk and step\n",
                  tool.c_str(), static_cast<long long>(steps),
                  static_cast<long long>(first == 0 ? equilibration : 0),
                  static_cast<long long>(writer->frames_written() - first), secs,
                  secs > 0 ? static_cast<double>(steps) / secs : 0.0,
-                 engine.stats().max_overlap / (2 * engine.radius().front()),
-                 static_cast<long long>(engine.stats().rebuilds));
+                 stats.max_overlap / (2 * engine.radius().front()), static_cast<long long>(stats.rebuilds),
+                 per_disk_step(stats.pair_contacts), per_disk_step(stats.wall_contacts));
     if (!stopped_by) return true;
     const std::string why = stopped_by > 0 ? std::string("by ") + signal_name(stopped_by) : "(--stop-after)";
     const long long written = writer->frames_written();
