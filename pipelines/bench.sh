@@ -261,9 +261,11 @@ timed_work() {
               if ($(i + 1) == "wall" && $(i + 2) == "contacts") walls[NR] = $i
           } }
         END {
+            if (NR != 2) exit 1
+            for (r = 1; r <= 2; r++) if (pairs[r] == "" || walls[r] == "" || builds[r] == "") exit 1
             d = steps[1] - steps[2]
-            if (NR != 2 || d <= 0 || builds[1] <= builds[2] || pairs[1] == "" || walls[1] == "") exit 1
-            printf "%.6g %.6g %.6g\n", (pairs[1] * steps[1] - pairs[2] * steps[2]) / d,
+            if (d <= 0 || builds[1] <= builds[2]) exit 1
+            printf "%.4g %.4g %.4g\n", (pairs[1] * steps[1] - pairs[2] * steps[2]) / d,
                 (walls[1] * steps[1] - walls[2] * steps[2]) / d, d / (builds[1] - builds[2])
         }'
 }

@@ -663,7 +663,7 @@ void Engine::run_impl(const S& sp, std::int64_t steps) {
 // friction too; with several species the gathering only.
 template <class S, bool Friction>
 void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict fy, double* __restrict tq,
-                         double& worst) {
+                         double& worst, std::int64_t& contacts) {
     constexpr bool batched = Friction;
     const std::uint32_t* __restrict first = nb_.first();
     const std::uint32_t* __restrict second = nb_.second();
@@ -741,7 +741,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
                 q0 += c;
             }
             worst = largest;
-            stats_.pair_contacts += static_cast<std::int64_t>(q0);
+            contacts = static_cast<std::int64_t>(q0);
             return;
         }
     }
@@ -816,7 +816,7 @@ void Engine::pair_forces(const S& sp, double* __restrict fx, double* __restrict 
         }
     }
     worst = largest;
-    stats_.pair_contacts += static_cast<std::int64_t>(m);
+    contacts = static_cast<std::int64_t>(m);
 }
 
 template <class S, bool Friction, bool Forcing>
@@ -838,7 +838,8 @@ void Engine::compute_forces(const S& sp, bool accelerations) {
     double worst = stats_.max_overlap;
 
     // fx, fy and tq are zero: the integrator's sweep (or prepare()) left them so.
-    pair_forces<S, Friction>(sp, fx, fy, tq, worst);
+    std::int64_t pair_contacts = 0;
+    pair_forces<S, Friction>(sp, fx, fy, tq, worst, pair_contacts);
 
     // Disk-wall contacts, over the disks near each wall at the last list
     // build: the disk is "i", the wall "j" with its own velocity. One-sided
@@ -884,8 +885,11 @@ void Engine::compute_forces(const S& sp, bool accelerations) {
 
     if constexpr (Forcing) add_cell_forces(n, x, y, yb, scene_.grid, cell_force_.data(), cell_entry_.data(), fx, fy);
     if (accelerations) to_accelerations<Friction>(n, sp, scene_.g, fx, fy, tq);
+    // All at once, after the last check that may throw: the counts of a
+    // failed evaluation are left out together.
     stats_.max_overlap = worst;
     ++stats_.evaluations;
+    stats_.pair_contacts += pair_contacts;
     stats_.wall_contacts += wall_contacts;
 }
 

@@ -151,7 +151,7 @@ private:
     template <class S, bool Friction, bool Forcing>
     void compute_forces(const S& sp, bool accelerations);
     template <class S, bool Friction>
-    void pair_forces(const S& sp, double* fx, double* fy, double* tq, double& worst);
+    void pair_forces(const S& sp, double* fx, double* fy, double* tq, double& worst, std::int64_t& contacts);
     void dispatch_forces();
     void find_near_walls();
     // Configures and builds the neighbour list and the wall candidates

@@ -230,10 +230,14 @@ bool simulate(const Scene& scene, const std::vector<ForceCell>& forced, const Si
     writer->flush();
     const double secs = progress.seconds();
     const std::int64_t steps = engine.step() - start_step;
-    // Contacts per disk and step: over the force evaluations, one a step.
+    // Contacts per disk and step: over this process's force evaluations,
+    // one a step and one at the start (the builds are the engine's whole
+    // life's, a checkpoint's included).
     const RunStats& stats = engine.stats();
     const double disk_steps = static_cast<double>(stats.evaluations) * static_cast<double>(engine.size());
-    auto per_disk_step = [&](std::int64_t total) { return disk_steps > 0 ? static_cast<double>(total) / disk_steps : 0.0; };
+    auto per_disk_step = [&](std::int64_t total) {
+        return disk_steps > 0 ? static_cast<double>(total) / disk_steps : 0.0;
+    };
     std::fprintf(stderr,
                  "%s: %lld steps (%lld equilibration), %lld frames, %.3g s wall, %.3g steps/s, "
                  "largest overlap %.3g diameters, %lld neighbour-list builds, "

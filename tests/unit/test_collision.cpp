@@ -189,47 +189,55 @@ TEST_CASE("collision: the engine counts the steps in contact, disk-disk and wall
     // pair in mid-vessel, then a disk against the left wall, g = 0. Either
     // contact lasts t_c = 50 steps (both laws have k/m_eff = 6000 and
     // eta/2m_eff = 6), so 49 to 51 steps touch, whatever the phase. Every
-    // path of the force loop: frictionless and with friction, through the
-    // per-disk records and without.
-    for (const char* friction : {"", "[friction]\nmu = 0.5\n"}) {
-        for (const bool records : {true, false}) {
-            const vt::Scene scene = vt_test::scene_from_text(
-                std::string("[vessel]\nwidth = 40\nwall_factor = 2\n[drive]\namplitude = 0\nomega = 0\n[gravity]\n"
-                            "g = 0\n[particles]\ncount = 2\n[contact]\nk = 3000\neta = 6\n") +
-                friction);
-            vt::Engine e(scene);
-            e.use_contact_records(records);
-            e.place(0, 20 - 0.5 - 0.3 * scene.dt, 7, 0.5, 0);
-            e.place(1, 20 + 0.5 + 0.3 * scene.dt, 7, -0.5, 0);
-            e.prepare();
-            const vt::State& s = e.state();
-            const vt::RunStats before = e.stats();
-            std::int64_t touching = 0, steps = 0;
-            for (; steps < 200; ++steps) {
-                e.run(1);
-                touching += s.x[1] - s.x[0] < 1;
-            }
-            INFO("friction '" << friction << "', records " << records);
-            CHECK(e.stats().evaluations - before.evaluations == steps);
-            CHECK(e.stats().pair_contacts - before.pair_contacts == touching);
-            CHECK(touching >= 49);
-            CHECK(touching <= 51);
-            CHECK(e.stats().wall_contacts == before.wall_contacts);
+    // path of the force loop: one species and two (of the same law, each
+    // pair then looking up its own), frictionless and with friction,
+    // through the per-disk records and without. The constructor's
+    // evaluation is counted too.
+    const std::string one = "[particles]\ncount = 2\n[contact]\nk = 3000\neta = 6\n";
+    const std::string two = "[species.a]\ncount = 1\nk = 3000\neta = 6\n[species.b]\ncount = 1\nk = 3000\neta = 6\n";
+    for (const std::string& disks : {one, two}) {
+        for (const char* friction : {"", "[friction]\nmu = 0.5\n"}) {
+            for (const bool records : {true, false}) {
+                const vt::Scene scene = vt_test::scene_from_text(
+                    "[vessel]\nwidth = 40\nwall_factor = 2\n[drive]\namplitude = 0\nomega = 0\n[gravity]\ng = 0\n" +
+                    disks + friction);
+                REQUIRE(scene.multi_species == (disks == two));
+                vt::Engine e(scene);
+                CHECK(e.stats().evaluations == 1);
+                e.use_contact_records(records);
+                e.place(0, 20 - 0.5 - 0.3 * scene.dt, 7, 0.5, 0);
+                e.place(1, 20 + 0.5 + 0.3 * scene.dt, 7, -0.5, 0);
+                e.prepare();
+                const vt::State& s = e.state();
+                const vt::RunStats before = e.stats();
+                std::int64_t touching = 0, steps = 0;
+                for (; steps < 200; ++steps) {
+                    e.run(1);
+                    touching += s.x[1] - s.x[0] < 1;
+                }
+                INFO((disks == two ? "two species" : "one species")
+                     << ", friction '" << friction << "', records " << records);
+                CHECK(e.stats().evaluations - before.evaluations == steps);
+                CHECK(e.stats().pair_contacts - before.pair_contacts == touching);
+                CHECK(touching >= 49);
+                CHECK(touching <= 51);
+                CHECK(e.stats().wall_contacts == before.wall_contacts);
 
-            // Disk 0 into the left wall, disk 1 far from everything.
-            e.place(0, 0.5 + 0.6 * scene.dt, 7, -1, 0);
-            e.place(1, 30, 7, 0, 0);
-            e.prepare();
-            const vt::RunStats wall_before = e.stats();
-            std::int64_t in_wall = 0;
-            for (int k = 0; k < 200; ++k) {
-                e.run(1);
-                in_wall += s.x[0] < 0.5;
+                // Disk 0 into the left wall, disk 1 far from everything.
+                e.place(0, 0.5 + 0.6 * scene.dt, 7, -1, 0);
+                e.place(1, 30, 7, 0, 0);
+                e.prepare();
+                const vt::RunStats wall_before = e.stats();
+                std::int64_t in_wall = 0;
+                for (int k = 0; k < 200; ++k) {
+                    e.run(1);
+                    in_wall += s.x[0] < 0.5;
+                }
+                CHECK(e.stats().wall_contacts - wall_before.wall_contacts == in_wall);
+                CHECK(in_wall >= 49);
+                CHECK(in_wall <= 51);
+                CHECK(e.stats().pair_contacts == wall_before.pair_contacts);
             }
-            CHECK(e.stats().wall_contacts - wall_before.wall_contacts == in_wall);
-            CHECK(in_wall >= 49);
-            CHECK(in_wall <= 51);
-            CHECK(e.stats().pair_contacts == wall_before.pair_contacts);
         }
     }
 }
