@@ -66,6 +66,13 @@ std::vector<Expected> contact_types(const std::string& scene) {
 
 double rel(double measured, double exact) { return std::fabs(measured / exact - 1); }
 
+// A wide vessel at rest without gravity, the scene's disks to follow: the
+// collisions set up by hand below meet nothing else.
+const std::string still_vessel =
+    "[vessel]\nwidth = 40\nwall_factor = 2\n[drive]\namplitude = 0\nomega = 0\n[gravity]\ng = 0\n";
+// Two disks of the uniform scene's law (SPEC §3: t_c = 50 steps).
+const std::string two_disks = "[particles]\ncount = 2\n[contact]\nk = 3000\neta = 6\n";
+
 }  // namespace
 
 TEST_CASE("collision: calibration formulas reproduce the paper's numbers", "[dem][collision]") {
@@ -90,9 +97,7 @@ TEST_CASE("collision: head_on_collision agrees with a collision set up here", "[
     // middle of a wide vessel, the contact beginning `phase` into the first
     // step; e from the velocities after separation.
     const vt::Scene paper = vt_test::paper_scene("uniform");
-    const vt::Scene mine = vt_test::scene_from_text(
-        "[vessel]\nwidth = 40\nwall_factor = 2\n[drive]\namplitude = 0\nomega = 0\n[gravity]\ng = 0\n"
-        "[particles]\ncount = 2\n[contact]\nk = 3000\neta = 6\n");
+    const vt::Scene mine = vt_test::scene_from_text(still_vessel + two_disks);
     REQUIRE(mine.dt == paper.dt);
     for (double phase : {0.1, 0.5, 0.9}) {
         vt::Engine e(mine);
@@ -193,14 +198,12 @@ TEST_CASE("collision: the engine counts the steps in contact, disk-disk and wall
     // pair then looking up its own), frictionless and with friction,
     // through the per-disk records and without. The constructor's
     // evaluation is counted too.
-    const std::string one = "[particles]\ncount = 2\n[contact]\nk = 3000\neta = 6\n";
+    const std::string& one = two_disks;
     const std::string two = "[species.a]\ncount = 1\nk = 3000\neta = 6\n[species.b]\ncount = 1\nk = 3000\neta = 6\n";
     for (const std::string& disks : {one, two}) {
         for (const char* friction : {"", "[friction]\nmu = 0.5\n"}) {
             for (const bool records : {true, false}) {
-                const vt::Scene scene = vt_test::scene_from_text(
-                    "[vessel]\nwidth = 40\nwall_factor = 2\n[drive]\namplitude = 0\nomega = 0\n[gravity]\ng = 0\n" +
-                    disks + friction);
+                const vt::Scene scene = vt_test::scene_from_text(still_vessel + disks + friction);
                 REQUIRE(scene.multi_species == (disks == two));
                 vt::Engine e(scene);
                 CHECK(e.stats().evaluations == 1);
