@@ -94,6 +94,17 @@ target_compile_options(unit-tests-main PRIVATE -O1 $<$<BOOL:${VT_SANITIZE}>:-fno
 add_executable(unit-tests ${VT_UNIT_SOURCES} $<TARGET_OBJECTS:unit-tests-main>)
 target_include_directories(unit-tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(unit-tests PRIVATE vibrotemp Catch2::Catch2)
+# In the sanitizer build the tests' own files compile at -O1: their code is
+# assertions and set-up around calls into the library (which stays at -O2,
+# as the tools run it), ASan finds the same errors there, and it takes 45 s
+# off the build's 4 minutes for 1.4 s more of the unit tests' run (session
+# 18). Not the batched law's test, which must compile the law as the engine
+# does (above).
+if(VT_SANITIZE)
+  set(VT_UNIT_SOURCES_O1 ${VT_UNIT_SOURCES})
+  list(REMOVE_ITEM VT_UNIT_SOURCES_O1 ${CMAKE_SOURCE_DIR}/tests/unit/test_pair_law.cpp)
+  set_source_files_properties(${VT_UNIT_SOURCES_O1} PROPERTIES COMPILE_OPTIONS -O1)
+endif()
 # One CTest case per file, unit.<file> (Catch2's -# tags every test case
 # with its file, [#test_stats]), not per test case: a start of the binary
 # costs 0.15 s under the sanitizers, 97 of them a third of the unit tests'
@@ -127,7 +138,7 @@ endforeach()
 # come in about the same order): ctest -j starts the costliest first and
 # packs the short ones around them, also in a fresh tree, which has no
 # Testing/Temporary/CTestCostData.txt of an earlier run yet.
-foreach(pair convergence_reduced=40 campaign_tiny=40 hostile_catalogue=30 probe_drift=27 checkpoint_pipeline=24
+foreach(pair convergence_reduced=40 campaign_tiny=40 hostile_catalogue=30 checkpoint_pipeline=24
              einstein_walkers=16 pipes=15 stability_validate_reduced=15 campaign_resume=14 checkpoint_resume=12)
   string(REPLACE "=" ";" pair ${pair})
   list(GET pair 0 name)

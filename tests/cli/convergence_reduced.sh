@@ -26,7 +26,7 @@ cd "$SRC"
 # rows of a table without its '#' lines and column line
 rows() { awk -F'\t' '!/^#/ && ++n > 1' "$1"; }
 mode=reduced
-! grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null || mode=smoke
+! sanitized || mode=smoke
 statistics() { [[ $mode == reduced ]]; }
 
 rc=0

@@ -20,7 +20,7 @@ source "$2/tests/support/cli-test.sh" "$@"
 hostile=$SRC/tests/hostile data=$SRC/tests/data
 bash "$hostile/generate.sh" "$scratch/gen"
 limit_kib= rotate=
-if grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null; then
+if sanitized; then
     [[ ${VT_HOSTILE_ALL:-0} == 1 ]] || rotate=1
 else
     limit_kib=$((1 << 20))

@@ -9,3 +9,7 @@ trap 'rm -rf "$scratch"' EXIT
 
 # fail MESSAGE: the test fails, saying why.
 fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# sanitized: whether BIN is the sanitizer build (VT_SANITIZE), where a run
+# costs several times as much and the long statistical runs are shortened.
+sanitized() { grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null; }
