@@ -113,5 +113,12 @@ sigterm() {
     echo "$name: stopped by SIGTERM $kills times and resumed: the same stream"
 }
 
-sigterm sigterm-dem dem 2 --no-progress --equilibrate 0.5 --duration 60 --seed 8 "$uniform"
-sigterm sigterm-probe probe 1 --no-progress --equilibrate 0.5 --duration 60 --seed 9 "${probing[@]}" "$uniform"
+# Runs of 0.5 to 1.5 s in either build, so that the signal comes while the
+# run goes on however late the loop above sees the frame: 60 time units take
+# 0.13 s in Release, and once a run finished before the SIGTERM came (a
+# loaded machine, session 18); 300 take 0.65 s there, 60 take 1.3 s under
+# the sanitizers.
+long=300
+! sanitized || long=60
+sigterm sigterm-dem dem 2 --no-progress --equilibrate 0.5 --duration $long --seed 8 "$uniform"
+sigterm sigterm-probe probe 1 --no-progress --equilibrate 0.5 --duration $long --seed 9 "${probing[@]}" "$uniform"
