@@ -11,5 +11,5 @@ trap 'rm -rf "$scratch"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # sanitized: whether BIN is the sanitizer build (VT_SANITIZE), where a run
-# costs several times as much and the long statistical runs are shortened.
+# costs several times as much (the tests that ask shorten or thin their runs).
 sanitized() { grep -q '^VT_SANITIZE:BOOL=ON$' "$BIN/../CMakeCache.txt" 2>/dev/null; }
