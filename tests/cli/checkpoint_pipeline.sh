@@ -70,18 +70,29 @@ cmp "$d/table" "$d/full" || fail "sigterm: the resumed table differs from the un
 echo "sigterm: dem | cellify stopped by SIGTERM after $(key "$d/c" stream_frames) frames and resumed: the same table"
 
 # cellify counting a file stops at the next frame on SIGTERM; the rest of
-# the file after stream_bytes resumes it.
+# the file after stream_bytes resumes it. The signal goes once the first
+# checkpoint (stream time 5 of 150) is on disk; a Release cellify counts
+# the whole file in about 0.1 s, so on a loaded machine the count may end
+# before the signal lands: exit 0 with the whole table, which says nothing
+# of a stop, and the attempt is made again (at most 5 times).
 "$BIN/dem" "${long[@]}" --seed 5 >"$d/file.traj" 2>/dev/null
-"$BIN/cellify" --checkpoint "$d/f" --checkpoint-every 5 "$d/file.traj" >"$d/ftable" 2>"$d/ferr" &
-pid=$!
-for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
-    [[ -e $d/f ]] && break
-    sleep 0.01
+for ((attempt = 1; ; attempt++)); do
+    rm -f "$d/f" "$d/f.prev"
+    "$BIN/cellify" --checkpoint "$d/f" --checkpoint-every 5 "$d/file.traj" >"$d/ftable" 2>"$d/ferr" &
+    pid=$!
+    for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
+        [[ -e $d/f ]] && break
+        sleep 0.001
+    done
+    kill -TERM "$pid" 2>/dev/null || true  # gone already if the count ended
+    status=0
+    wait "$pid" || status=$?
+    [[ $status == 0 && $attempt -lt 5 ]] || break
+    cmp -s <(grep -v '^# command ' "$d/ftable") <(grep -v '^# command ' "$d/full") ||
+        fail "cellify of a file: a count that ended before the signal differs from the table"
+    echo "cellify of a file: the count ended before the signal (attempt $attempt); again"
 done
-kill -TERM "$pid"
-status=0
-wait "$pid" || status=$?
-[[ $status == 3 ]] || fail "cellify of a file: SIGTERM: exit $status, expected 3: $(cat "$d/ferr")"
+[[ $status == 3 ]] || fail "cellify of a file: SIGTERM: exit $status, expected 3 (attempt $attempt): $(cat "$d/ferr")"
 grep -q "^cellify: stopped by SIGTERM after [0-9]* of 92184 frames: checkpoint $d/f " "$d/ferr" ||
     fail "cellify of a file: no stop message: $(cat "$d/ferr")"
 tail -c +$(($(key "$d/f" stream_bytes) + 1)) "$d/file.traj" | "$BIN/cellify" --resume "$d/f" >"$d/ftable" 2>/dev/null
