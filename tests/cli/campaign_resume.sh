@@ -40,13 +40,11 @@ stop_when_past() {
     local past=$1 target=$2 bytes
     setsid "${mk[@]}" OUT="$b" -j2 "$b/t0.tsv" >"$scratch/make-$target.out" 2>&1 &
     local pid=$!
-    local deadline=$((SECONDS + 120))
-    while ((SECONDS < deadline)); do
+    past_checkpoint() {
         bytes=$(key "$ckpt.dem" stream_bytes)
-        [[ -n $bytes && $bytes -gt $past ]] && break
-        sleep 0.01
-    done
-    [[ -n $bytes && $bytes -gt $past ]] || fail "no checkpoint past byte $past came"
+        [[ -n $bytes && $bytes -gt $past ]]
+    }
+    await 120 0.01 past_checkpoint || fail "no checkpoint past byte $past came"
     if [[ $target == group ]]; then kill -TERM -- -"$pid"; else kill -TERM "$pid"; fi
     wait "$pid" 2>/dev/null || true
     [[ ! -e $b/base/r1.counts ]] || fail "stopped by SIGTERM ($target), the baseline finished anyway"
@@ -54,11 +52,9 @@ stop_when_past() {
         fail "stopped by SIGTERM ($target): dem's and cellify's checkpoints stand at different bytes"
     # make has waited for its children, and they for theirs: the group is
     # empty, but for processes still being torn down.
-    for ((deadline = SECONDS + 5; SECONDS < deadline; )); do
-        pgrep -g "$pid" >/dev/null || return 0
-        sleep 0.1
-    done
-    fail "stopped by SIGTERM ($target): processes of the campaign are still running: $(ps -o pid,stat,cmd -g "$pid")"
+    group_gone() { ! pgrep -g "$pid" >/dev/null; }
+    await 5 0.1 group_gone ||
+        fail "stopped by SIGTERM ($target): processes of the campaign are still running: $(ps -o pid,stat,cmd -g "$pid")"
 }
 
 "${mk[@]}" OUT="$b" plan >/dev/null

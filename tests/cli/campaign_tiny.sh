@@ -51,13 +51,12 @@ setsid "${mk[@]}" OUT="$scratch/c" -j1 "$scratch/c/report.md" > /dev/null 2>&1 &
 pid=$!
 # The poll is tight so that the kill often lands in that window: with the
 # table not precious, 8 kills in 10 at a poll of 0.5 ms lost it.
-seen=()
-for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
+three_probes() {
     seen=("$scratch/c/probe/"*.counts)
     [[ -e ${seen[0]} ]] || seen=()
-    ((${#seen[@]} >= 3)) && break
-    sleep 0.001
-done
+    ((${#seen[@]} >= 3))
+}
+await 60 0.001 three_probes || true  # else the checks below say what went wrong
 kill -TERM -- -"$pid"
 wait "$pid" 2>/dev/null || true
 ((${#seen[@]} >= 3)) || { echo "FAIL: 3 probe runs did not finish within a minute"; exit 1; }

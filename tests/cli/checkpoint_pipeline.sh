@@ -56,10 +56,7 @@ export BIN D=$d
 setsid bash -o pipefail -c 'trap : TERM; "$BIN/dem" "$@" --checkpoint "$D/d" --checkpoint-every 5 2>"$D/err1" |
     "$BIN/cellify" --checkpoint "$D/c" --checkpoint-every 5 >"$D/table1" 2>>"$D/err1"' _ "${long[@]}" --seed 5 &
 pid=$!
-for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
-    [[ -e $d/c ]] && break
-    sleep 0.01
-done
+await 60 0.01 test -e "$d/c" || true  # else the pipeline's status says what went wrong
 kill -TERM -- -"$pid"
 status=0
 wait "$pid" || status=$?
@@ -80,10 +77,7 @@ for ((attempt = 1; ; attempt++)); do
     rm -f "$d/f" "$d/f.prev"
     "$BIN/cellify" --checkpoint "$d/f" --checkpoint-every 5 "$d/file.traj" >"$d/ftable" 2>"$d/ferr" &
     pid=$!
-    for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
-        [[ -e $d/f ]] && break
-        sleep 0.001
-    done
+    await 60 0.001 test -e "$d/f" || true  # else cellify's status says what went wrong
     kill -TERM "$pid" 2>/dev/null || true  # gone already if the count ended
     status=0
     wait "$pid" || status=$?
@@ -107,10 +101,7 @@ mkdir "$d"
 runs() { "$runner" "$1" "$d/log" 5 "$BIN/dem" "${long[@]}" --seed "$2" -- "$BIN/cellify"; }
 setsid "$runner" "$d/k" "$d/log" 5 "$BIN/dem" "${long[@]}" --seed 5 -- "$BIN/cellify" >"$d/table" &
 pid=$!
-for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
-    [[ -e $d/k.cellify.prev ]] && break
-    sleep 0.01
-done
+await 60 0.01 test -e "$d/k.cellify.prev" || true  # else the run again below says what went wrong
 kill -KILL -- -"$pid"
 wait "$pid" 2>/dev/null || true
 # A checkpoint is renamed to .prev before its successor takes its name, so

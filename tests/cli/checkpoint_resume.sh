@@ -96,10 +96,7 @@ sigterm() {
     for ((k = 1; k <= kills; k++)); do
         "$BIN/$tool" "$@" "${resume[@]}" --checkpoint "$d/c$k" >"$d/p$k" 2>"$d/p$k.err" &
         local pid=$!
-        for ((deadline = SECONDS + 60; SECONDS < deadline; )); do
-            has_frames "$d/p$k" $((k > 1)) && break
-            sleep 0.01
-        done
+        await 60 0.01 has_frames "$d/p$k" $((k > 1)) || true  # else the exit status says what went wrong
         kill -TERM "$pid"
         status=0
         wait "$pid" || status=$?
