@@ -97,7 +97,9 @@ CellCounter::CellCounter(const Grid& grid, long long block_frames, std::size_t f
                          int fields)
     : grid_(grid), block_frames_(block_frames), first_(first), count_(count), fields_(fields),
       ci_(count), cj_(count), cell_(count), slot_(count),
-      hist_(static_cast<std::size_t>(grid.cells() + 1) * bins, 0) {
+      hist_size_(static_cast<std::size_t>(grid.cells() + 1) * bins),
+      hist_copies_(hist_size_ * sizeof(std::uint64_t) <= max_copied_histogram ? hist_copies : 1),
+      hist_(hist_size_ * hist_copies_, 0) {
     if (block_frames < 1) throw InputError("block_frames must be >= 1");
     if (fields != 2 && fields != 4) throw std::logic_error("CellCounter: 2 or 4 fields per particle expected");
     int exponent;
@@ -193,14 +195,32 @@ void CellCounter::add(const Frame& f) {
         if (blocks_ > 0) flush_block();
         ++blocks_;
     }
+    // The increments are a scatter over the histogram, and each one's load
+    // may follow a store to the same counter a few particles before: in two
+    // copies, alternate particles counting into each, half as many do.
+    // cellify of a 401 MB dem stream held in the page cache took 2.5 and
+    // 4.1 % less CPU time (CPU 1 and CPU 0, 12 runs each alternating with
+    // one copy, docs/performance.md, session 20); four copies gave no more.
     std::uint64_t* hist = hist_.data();
-    for (std::size_t k = 0; k < count_; ++k) ++hist[slot_[k]];
+    std::size_t k = 0;
+    if (hist_copies_ == hist_copies)
+        for (; k + hist_copies <= count_; k += hist_copies)
+            for (std::size_t c = 0; c < hist_copies; ++c) ++hist[c * hist_size_ + slot_[k + c]];
+    for (; k < count_; ++k) ++hist[slot_[k]];
+}
+
+std::vector<std::uint64_t> CellCounter::histogram() const {
+    std::vector<std::uint64_t> h(hist_.begin(), hist_.begin() + static_cast<std::ptrdiff_t>(hist_size_));
+    for (std::size_t c = 1; c < hist_copies_; ++c)
+        for (std::size_t b = 0; b < hist_size_; ++b) h[b] += hist_[c * hist_size_ + b];
+    return h;
 }
 
 void CellCounter::flush_block() {
     const int cells = grid_.cells();
+    const std::vector<std::uint64_t> all = histogram();
     for (int c = 0; c < cells; ++c) {
-        const std::uint64_t* h = hist_.data() + static_cast<std::size_t>(c) * bins;
+        const std::uint64_t* h = all.data() + static_cast<std::size_t>(c) * bins;
         CellCounts k;
         for (int b = 0; b < bins; ++b) k.occupancy += h[b];
         k.xm = h[0] + h[1] + h[2];  // di = -1

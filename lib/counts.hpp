@@ -98,6 +98,7 @@ public:
 
 private:
     void flush_block();
+    std::vector<std::uint64_t> histogram() const;  // the copies summed
 
     Grid grid_;
     long long block_frames_;
@@ -111,7 +112,15 @@ private:
     // the histogram slot (cell * 10 + move kind) of the last pair.
     std::vector<std::int32_t> ci_, cj_, cell_;
     std::vector<std::uint32_t> slot_;
-    std::vector<std::uint64_t> hist_;  // (cells + 1) x 10; the last cell collects outside starts
+    // The histogram of the block in progress: (cells + 1) x 10 counters, the
+    // last cell collecting outside starts, in hist_copies_ copies that
+    // add() counts into in turn and histogram() sums (counts.cpp, add()):
+    // two where one takes at most 16 KiB (the paper's grid: 11.5 kB), so
+    // that both stay in L1, one for larger grids.
+    static constexpr std::size_t hist_copies = 2;
+    static constexpr std::size_t max_copied_histogram = 16 << 10;  // bytes of one histogram
+    std::size_t hist_size_, hist_copies_;
+    std::vector<std::uint64_t> hist_;
     std::vector<CellCounts> out_;
 };
 

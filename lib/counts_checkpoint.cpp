@@ -30,7 +30,7 @@ void CellCounter::save(CheckpointWriter& w) const {
     w.array("counter.ci", ci_);
     w.array("counter.cj", cj_);
     w.array("counter.cell", cell_);
-    w.array("counter.hist", hist_);
+    w.array("counter.hist", histogram());
     std::vector<std::uint64_t> out;
     out.reserve(out_.size() * columns);
     for (const CellCounts& c : out_)
@@ -52,7 +52,10 @@ void CellCounter::restore(const CheckpointReader& r) {
     r.array("counter.ci", ci_, count_);
     r.array("counter.cj", cj_, count_);
     r.array("counter.cell", cell_, count_);
-    r.array("counter.hist", hist_, hist_.size());  // as the constructor sized it
+    std::vector<std::uint64_t> hist;
+    r.array("counter.hist", hist, hist_size_);  // one histogram, however many copies count it
+    std::fill(hist_.begin(), hist_.end(), 0);
+    std::copy(hist.begin(), hist.end(), hist_.begin());
     // cell_ indexes the histogram: out of range, it would write out of bounds.
     for (std::int32_t c : cell_)
         if (c < 0 || c > cells) throw InputError(r.path() + ": counter cell out of range");

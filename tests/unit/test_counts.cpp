@@ -139,35 +139,39 @@ TEST_CASE("counts: the hand-worked moves (out of the grid, diagonal, skipped)", 
 }
 
 TEST_CASE("counts: the counter equals the plain rule for random walks", "[counts]") {
-    for (int fields : {2, 4})
-        for (double ell : {1.0, 0.5, 0.7})
-            for (bool vessel : {true, false}) {
-                vt::Grid g;
-                g.ell = ell, g.nx = 5, g.ny = 4, g.vessel_frame = vessel;
-                vt::Rng rng(fields * 100 + static_cast<int>(ell * 10) + vessel);
-                const int particles = 37, nframes = 203;
-                std::vector<float> xy(particles * fields);
-                for (int p = 0; p < particles; ++p) {
-                    xy[p * fields] = static_cast<float>(6 * ell * rng.uniform() - 0.5 * ell);
-                    xy[p * fields + 1] = static_cast<float>(5 * ell * rng.uniform() - 0.5 * ell);
-                }
-                std::vector<vt::Frame> frames;
-                for (int n = 0; n < nframes; ++n) {
-                    const double yb = 0.8 * std::sin(0.37 * n);
-                    std::vector<float> lab(xy);
-                    for (int p = 0; p < particles; ++p) lab[p * fields + 1] += static_cast<float>(yb);
-                    frames.push_back(frame(yb, lab));
+    // A 5 x 4 grid, whose histogram the counter keeps in two copies, and a
+    // 30 x 10 one, whose histogram is too large for copies (counts.hpp).
+    for (int nx : {5, 30})
+        for (int fields : {2, 4})
+            for (double ell : {1.0, 0.5, 0.7})
+                for (bool vessel : {true, false}) {
+                    vt::Grid g;
+                    g.ell = ell, g.nx = nx, g.ny = nx == 5 ? 4 : 10, g.vessel_frame = vessel;
+                    vt::Rng rng((nx == 5 ? 0 : 1000) + fields * 100 + static_cast<int>(ell * 10) + vessel);
+                    const int particles = 37, nframes = 203;
+                    std::vector<float> xy(particles * fields);
                     for (int p = 0; p < particles; ++p) {
-                        xy[p * fields] += static_cast<float>(0.6 * ell * rng.normal());  // some skip
-                        xy[p * fields + 1] += static_cast<float>(0.6 * ell * rng.normal());
+                        xy[p * fields] = static_cast<float>((g.nx + 1) * ell * rng.uniform() - 0.5 * ell);
+                        xy[p * fields + 1] = static_cast<float>((g.ny + 1) * ell * rng.uniform() - 0.5 * ell);
                     }
+                    std::vector<vt::Frame> frames;
+                    for (int n = 0; n < nframes; ++n) {
+                        const double yb = 0.8 * std::sin(0.37 * n);
+                        std::vector<float> lab(xy);
+                        for (int p = 0; p < particles; ++p) lab[p * fields + 1] += static_cast<float>(yb);
+                        frames.push_back(frame(yb, lab));
+                        for (int p = 0; p < particles; ++p) {
+                            xy[p * fields] += static_cast<float>(0.6 * ell * rng.normal());  // some skip
+                            xy[p * fields + 1] += static_cast<float>(0.6 * ell * rng.normal());
+                        }
+                    }
+                    INFO("grid " << g.nx << " x " << g.ny << " fields " << fields << " ell " << ell << " vessel "
+                                 << vessel);
+                    vt::CellCounter c(g, 17, 0, particles, fields);
+                    for (const auto& fr : frames) c.add(fr);
+                    check_equal(c.finish(), reference_counts(g, 17, frames, fields));
+                    CHECK(c.blocks() == (nframes - 1 + 16) / 17);
                 }
-                INFO("fields " << fields << " ell " << ell << " vessel " << vessel);
-                vt::CellCounter c(g, 17, 0, particles, fields);
-                for (const auto& fr : frames) c.add(fr);
-                check_equal(c.finish(), reference_counts(g, 17, frames, fields));
-                CHECK(c.blocks() == (nframes - 1 + 16) / 17);
-            }
 }
 
 TEST_CASE("counts: absurd finite coordinates are far outside, not undefined", "[counts]") {
