@@ -7,8 +7,9 @@
 # (2) the same directory with hand-set values whose report is known exactly:
 #     a flow up in the centre column and down at the edges, a summary whose
 #     CV(T0) is below CV(Teff) by 3.7 sigma, one cell with finite Teff and T0;
-#     without a snapshot, figures.sh makes the other four figures only;
-# (3) refusals: a missing table, a wrong number of arguments.
+#     without a snapshot, figures.sh makes the other four figures only, and
+#     with names the figures named only (as Makefile.pipeline asks, one each);
+# (3) refusals: a missing table, an unknown figure, a wrong number of arguments.
 source "$2/tests/support/cli-test.sh" "$@"
 S=$SRC/pipelines/scenes/segregated.ini
 FIGS="flow tf teff t0"
@@ -87,6 +88,11 @@ awk -F '\t' -v OFS='\t' '
 bash "$SRC/pipelines/figures.sh" "$H" 2> /dev/null
 for f in $FIGS; do is_png "$H/fig/$f.png"; done
 [[ ! -e $H/fig/snapshot.png ]] || fail "figures.sh made a snapshot without snapshot.traj"
+rm -r "$H/fig"
+bash "$SRC/pipelines/figures.sh" "$H" teff flow 2> /dev/null
+for f in teff flow; do is_png "$H/fig/$f.png"; done
+[[ $(ls "$H/fig") == $'flow.png\nteff.png' ]] || fail "figures.sh teff flow made: $(ls "$H/fig")"
+bash "$SRC/pipelines/figures.sh" "$H" 2> /dev/null
 bash "$SRC/pipelines/report.sh" "$H" "$S" > "$H/report.md"
 R=$H/report.md
 ! grep -qF "fig/snapshot.png" "$R" || fail "$R: links a snapshot that does not exist"
@@ -111,6 +117,21 @@ bash "$SRC/pipelines/figures.sh" "$H" > /dev/null 2> "$scratch/err"; rc=$?
 set -e
 [[ $rc == 2 ]] || fail "figures.sh without t0.tsv: exit $rc, expected 2"
 grep -q "^figures.sh: error: $H/t0.tsv: missing" "$scratch/err" || fail "figures.sh message: $(cat "$scratch/err")"
+bash "$SRC/pipelines/figures.sh" "$H" flow tf 2> "$scratch/err" || fail "figures.sh flow tf without t0.tsv: $(cat "$scratch/err")"
+set +e
+bash "$SRC/pipelines/figures.sh" "$H" flow t1 > /dev/null 2> "$scratch/err"; rc=$?
+set -e
+[[ $rc == 2 ]] && grep -q "^figures.sh: error: unknown figure 't1' (expected flow, tf, teff, t0 or snapshot)" "$scratch/err" ||
+    fail "figures.sh flow t1: exit $rc, $(cat "$scratch/err")"
+set +e
+bash "$SRC/pipelines/figures.sh" "$H" snapshot > /dev/null 2> "$scratch/err"; rc=$?
+set -e
+[[ $rc == 2 ]] && grep -q "^figures.sh: error: $H/snapshot.traj: missing" "$scratch/err" ||
+    fail "figures.sh snapshot without snapshot.traj: exit $rc, $(cat "$scratch/err")"
+set +e
+bash "$SRC/pipelines/figures.sh" > /dev/null 2> "$scratch/err"; rc=$?
+set -e
+[[ $rc == 2 ]] && grep -q "^figures.sh: error: usage" "$scratch/err" || fail "figures.sh without OUT: exit $rc, $(cat "$scratch/err")"
 set +e
 bash "$SRC/pipelines/report.sh" "$O" > /dev/null 2> "$scratch/err"; rc=$?
 set -e
