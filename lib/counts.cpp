@@ -195,12 +195,14 @@ void CellCounter::add(const Frame& f) {
         if (blocks_ > 0) flush_block();
         ++blocks_;
     }
-    // The increments are a scatter over the histogram, and each one's load
-    // may follow a store to the same counter a few particles before: in two
-    // copies, alternate particles counting into each, half as many do.
-    // cellify of a 401 MB dem stream held in the page cache took 2.5 and
-    // 4.1 % less CPU time (CPU 1 and CPU 0, 12 runs each alternating with
-    // one copy, docs/performance.md, session 20); four copies gave no more.
+    // Alternate particles count into the histogram's copies in turn
+    // (summed by histogram()). cellify of a 401 MB dem stream held in the
+    // page cache then took 2.5 and 4.1 % less CPU time (CPU 1 and CPU 0,
+    // 12 runs each alternating with one copy, docs/performance.md, session
+    // 20); four copies did no better than two. Why cannot be measured
+    // without counters; presumably an increment's load waits on earlier
+    // stores that the CPU cannot yet tell apart from it, and the copies
+    // halve how many those are.
     std::uint64_t* hist = hist_.data();
     std::size_t k = 0;
     if (hist_copies_ == hist_copies)
