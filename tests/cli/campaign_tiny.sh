@@ -21,25 +21,25 @@ campaign() {  # OUT, then make flags
 same() { "$SRC/tests/support/same-campaign.sh" "$@"; }  # the tables but for paths and command lines
 
 campaign "$scratch/a" -j2
-for t in "${tables[@]}"; do [[ -s $scratch/a/$t ]] || { echo "FAIL: no $t"; exit 1; }; done
+for t in "${tables[@]}"; do [[ -s $scratch/a/$t ]] || fail "no $t"; done
 awk '!/^#/ { print; exit }' "$scratch/a/flow.tsv" | tr '\t' ' ' |
-    grep -qx 'i j occupancy Jx Jx_err Jy Jy_err Pxout Pyout ex ey Pperp Pperp_err flag' || { echo "FAIL: flow columns"; exit 1; }
+    grep -qx 'i j occupancy Jx Jx_err Jy Jy_err Pxout Pyout ex ey Pperp Pperp_err flag' || fail "flow columns"
 awk '!/^#/ { print; exit }' "$scratch/a/temps.tsv" | tr '\t' ' ' |
-    grep -qx 'i j f_over_mg f Jperp Jperp_err Pperp T T_err flag' || { echo "FAIL: temps columns"; exit 1; }
+    grep -qx 'i j f_over_mg f Jperp Jperp_err Pperp T T_err flag' || fail "temps columns"
 awk '!/^#/ { print; exit }' "$scratch/a/teff.tsv" | tr '\t' ' ' |
-    grep -qx 'i j Teff Teff_err slope slope_err chi2_dof n flag' || { echo "FAIL: teff columns"; exit 1; }
+    grep -qx 'i j Teff Teff_err slope slope_err chi2_dof n flag' || fail "teff columns"
 awk '!/^#/ { print; exit }' "$scratch/a/t0.tsv" | tr '\t' ' ' |
-    grep -q '^i j Teff Teff_err S denom T0 T0_err flag' || { echo "FAIL: t0 columns"; exit 1; }
+    grep -q '^i j Teff Teff_err S denom T0 T0_err flag' || fail "t0 columns"
 for fig in flow tf teff t0; do
     f=$scratch/a/fig/$fig.png
-    [[ $(head -c 8 "$f" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || { echo "FAIL: $fig.png is not a PNG"; exit 1; }
+    [[ $(head -c 8 "$f" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$fig.png is not a PNG"
 done
-grep -q 'T0' "$scratch/a/report.md" || { echo "FAIL: report has no T0"; exit 1; }
-if grep -qiw inf "$scratch/a"/*.tsv; then echo "FAIL: inf in a table"; exit 1; fi
+grep -q 'T0' "$scratch/a/report.md" || fail "report has no T0"
+if grep -qiw inf "$scratch/a"/*.tsv; then fail "inf in a table"; fi
 echo "campaign -j2: tables, figures and report present"
 
 campaign "$scratch/b" -j1
-same "$scratch/a" "$scratch/b" || { echo "FAIL: -j1 and -j2 differ"; exit 1; }
+same "$scratch/a" "$scratch/b" || fail "-j1 and -j2 differ"
 echo "campaign -j1 = -j2"
 
 # Kill once the baseline and a few probe runs are done, then finish. Every
@@ -59,13 +59,13 @@ three_probes() {
 await 60 0.001 three_probes || true  # else the checks below say what went wrong
 kill -TERM -- -"$pid"
 wait "$pid" 2>/dev/null || true
-((${#seen[@]} >= 3)) || { echo "FAIL: 3 probe runs did not finish within a minute"; exit 1; }
-for f in "${seen[@]}"; do [[ -e $f ]] || { echo "FAIL: ${f##*/}, finished before the kill, was deleted"; exit 1; }; done
+((${#seen[@]} >= 3)) || fail "3 probe runs did not finish within a minute"
+for f in "${seen[@]}"; do [[ -e $f ]] || fail "${f##*/}, finished before the kill, was deleted"; done
 done_before=$(ls "$scratch/c/probe/"*.counts | wc -l)
-[[ ! -e $scratch/c/report.md ]] || { echo "FAIL: the kill did not land mid-campaign ($done_before runs done)"; exit 1; }
+[[ ! -e $scratch/c/report.md ]] || fail "the kill did not land mid-campaign ($done_before runs done)"
 stamp=$(stat -c '%n %Y %i' "$scratch/c/base/"*.counts "$scratch/c/probe/"*.counts)
 campaign "$scratch/c" -j2
-[[ $(stat -c '%n %Y %i' $(echo "$stamp" | awk '{ print $1 }')) == "$stamp" ]] || { echo "FAIL: finished runs were redone"; exit 1; }
-[[ -z $(find "$scratch/c" -name '*.tmp') ]] || { echo "FAIL: a .tmp file was left"; exit 1; }
-same "$scratch/a" "$scratch/c" || { echo "FAIL: the resumed campaign differs"; exit 1; }
+[[ $(stat -c '%n %Y %i' $(echo "$stamp" | awk '{ print $1 }')) == "$stamp" ]] || fail "finished runs were redone"
+[[ -z $(find "$scratch/c" -name '*.tmp') ]] || fail "a .tmp file was left"
+same "$scratch/a" "$scratch/c" || fail "the resumed campaign differs"
 echo "campaign killed after $done_before probe runs and resumed: same tables, nothing redone"
