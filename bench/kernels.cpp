@@ -7,9 +7,14 @@
 //   build: the neighbour-list build (Neighbours::build) with the skins the
 //     engine gives (Engine::list_skins).
 // The states are `snapshots` of the landed bed, `spacing` steps apart (a
-// build's usual interval), visited in turn so that the build's sort starts
-// from the previous state's order as in a run. Each kernel is timed over
-// all of them, `rounds` times interleaved; the fastest round counts.
+// build's usual interval). The touch test runs `passes` times in a row on
+// each state, so that its records and list are in L1 as in a run of the
+// 100-disk bed, where the step has just written the records and the list
+// stays from step to step; in turn over all 400 states (3.8 MB) they came
+// from L3, at twice the time per pair (docs/performance.md, session 22).
+// The build visits the states in turn, `passes` times, so that its sort
+// starts from the previous state's order as in a run. Each kernel is timed
+// `rounds` times interleaved; the fastest round counts.
 #include <boost/program_options.hpp>
 
 #include <chrono>
@@ -119,8 +124,8 @@ void run(const Settings& st, const std::string& command) {
         if (records) {
             contacts = 0;
             const auto t0 = std::chrono::steady_clock::now();
-            for (int p = 0; p < st.passes; ++p)
-                for (TouchInput& t : touch_in) {
+            for (TouchInput& t : touch_in)
+                for (int p = 0; p < st.passes; ++p) {
                     if (touching.size() < t.first.size() + 8) touching.resize(t.first.size() + 8);
                     for (std::size_t k = 0, q0 = 0; k < t.first.size();) {
                         const std::size_t c = t.records.touch(k, t.first.size(), t.first.data(), t.second.data(),
@@ -185,7 +190,8 @@ int main(int argc, char** argv) {
             ("set", po::value(&st.overrides)->composing(), "override a scene key, SECTION.KEY=VALUE (repeatable)")
             ("snapshots", po::value(&st.snapshots)->default_value(st.snapshots), "states of the bed timed")
             ("spacing", po::value(&st.spacing)->default_value(st.spacing), "steps between the states")
-            ("passes", po::value(&st.passes)->default_value(st.passes), "passes over the states per round")
+            ("passes", po::value(&st.passes)->default_value(st.passes),
+             "passes per round: of the touch test on each state in a row, of the build over the states")
             ("rounds", po::value(&st.rounds)->default_value(st.rounds), "interleaved rounds; the fastest counts")
             ("warmup-time", po::value(&st.warmup_time)->default_value(st.warmup_time),
              "simulated time run before the first state (the bed has landed)");
