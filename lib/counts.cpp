@@ -102,9 +102,7 @@ CellCounter::CellCounter(const Grid& grid, long long block_frames, std::size_t f
       hist_(hist_size_ * hist_copies_, 0) {
     if (block_frames < 1) throw InputError("block_frames must be >= 1");
     if (fields != 2 && fields != 4) throw std::logic_error("CellCounter: 2 or 4 fields per particle expected");
-    int exponent;
-    const double mantissa = std::frexp(grid.ell, &exponent);
-    reciprocal_ = mantissa == 0.5 && exponent > -500 && exponent < 500;  // 1/ell neither over- nor underflows
+    reciprocal_ = grid.inverse_exact();
 }
 
 // The particle loops are also compiled for AVX2 and AVX-512, picked at load

@@ -104,7 +104,7 @@ private:
     long long block_frames_;
     std::size_t first_, count_;
     int fields_;
-    bool reciprocal_;  // ell is a power of two: x * (1/ell) == x / ell exactly
+    bool reciprocal_;  // grid_.inverse_exact(): x * (1/ell) == x / ell, once per counter
     long long frames_ = 0;
     int blocks_ = 0;
     std::uint64_t moves_ = 0, skipped_ = 0;

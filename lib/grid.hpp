@@ -26,6 +26,14 @@ struct Grid {
     // 0-based linear index of an inside cell: (i-1) + nx (j-1).
     int index(long i, long j) const { return static_cast<int>((i - 1) + nx * (j - 1)); }
     std::string frame_name() const { return vessel_frame ? "vessel" : "lab"; }
+    // Whether v / ell is v * (1 / ell) for every double v, so that the
+    // quotient may be a multiplication: ell a power of two whose inverse is
+    // a normal double, both then being one rounding of the same number (the
+    // paper's ell = 1). cellify and the probe's forcing take it.
+    bool inverse_exact() const {
+        int exponent;
+        return std::frexp(ell, &exponent) == 0.5 && std::isnormal(1 / ell);
+    }
 };
 
 // Bounds on a grid, so that a hostile header or scene cannot ask for an

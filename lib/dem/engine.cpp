@@ -103,10 +103,8 @@ VT_CLONES void add_cell_forces(
             entry[k] = inside ? 1 + i + nx * j : 0;
         }
     };
-    int exponent;
-    const double inv = 1 / ell;
-    if (std::frexp(ell, &exponent) == 0.5 && std::isnormal(inv))
-        cells([inv](double v) { return v * inv; });
+    if (grid.inverse_exact())
+        cells([inv = 1 / ell](double v) { return v * inv; });
     else
         cells([ell](double v) { return v / ell; });
     for (std::size_t k = 0; k < n; ++k) {
