@@ -5,7 +5,9 @@
 //     (ContactRecords::touch, where the CPU has AVX-512) over every listed
 //     pair of a state, batch after batch, as Engine::pair_forces runs it;
 //   build: the neighbour-list build (Neighbours::build) with the skins the
-//     engine gives (Engine::list_skins).
+//     engine gives (Engine::list_skins), by the columns and, where the bed
+//     is small enough (Neighbours::max_all_pairs) and the CPU has AVX-512,
+//     by every pair, which is the engine's choice there.
 // The states are `snapshots` of the landed bed, `spacing` steps apart (a
 // build's usual interval). The touch test runs `passes` times in a row on
 // each state, so that its records and list are in L1 as in a run of the
@@ -22,6 +24,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.hpp"
@@ -115,11 +118,15 @@ void run(const Settings& st, const std::string& command) {
                         friction);
     }
 
-    double touch = INFINITY, build = INFINITY;  // seconds of the fastest round
+    // The build both ways where the bed is small enough to test every pair
+    // (Neighbours::use_all_pairs), so that the cost of each is seen.
+    vt::Neighbours by_columns = configured(), by_pairs = configured();
+    by_columns.use_all_pairs(false);
+    const bool all_pairs = by_pairs.use_all_pairs(true);
+    double touch = INFINITY, build = INFINITY, build_pairs = INFINITY;  // seconds of the fastest round
     auto batch = std::make_unique<vt::PairBatch>();
     std::vector<std::uint32_t> touching;
     double contacts = 0;  // per round
-    vt::Neighbours nb = configured();
     for (int r = 0; r < st.rounds; ++r) {
         if (records) {
             contacts = 0;
@@ -137,10 +144,14 @@ void run(const Settings& st, const std::string& command) {
                 }
             touch = std::min(touch, seconds_since(t0));
         }
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int p = 0; p < st.passes; ++p)
-            for (const Snapshot& a : states) nb.build(a.x.data(), a.y.data(), a.skin.data());
-        build = std::min(build, seconds_since(t0));
+        auto time_builds = [&](vt::Neighbours& nb, double& fastest) {
+            const auto t0 = std::chrono::steady_clock::now();
+            for (int p = 0; p < st.passes; ++p)
+                for (const Snapshot& a : states) nb.build(a.x.data(), a.y.data(), a.skin.data());
+            fastest = std::min(fastest, seconds_since(t0));
+        };
+        time_builds(by_columns, build);
+        if (all_pairs) time_builds(by_pairs, build_pairs);
     }
     const double calls = static_cast<double>(st.passes) * static_cast<double>(states.size());
 
@@ -155,23 +166,28 @@ void run(const Settings& st, const std::string& command) {
     h.add_provenance("bench-kernels", command);
     vt::TableWriter t(stdout, "kernels", 1, h, {"kernel", "ns_per_call", "ns_per_pair", "pairs_per_call"});
     const double touch_call = records ? 1e9 * touch / calls : std::nan(""), build_call = 1e9 * build / calls;
-    t.cell(std::string("touch"));
-    t.cell(touch_call);
-    t.cell(touch_call / listed);
-    t.cell(listed);
-    t.end_row();
-    t.cell(std::string("build"));
-    t.cell(build_call);
-    t.cell(build_call / listed);
-    t.cell(listed);
-    t.end_row();
+    const double pairs_call = all_pairs ? 1e9 * build_pairs / calls : std::nan("");
+    for (const auto& [kernel, ns] : {std::pair{"touch", touch_call}, std::pair{"build-columns", build_call},
+                                     std::pair{"build-all-pairs", pairs_call}}) {
+        t.cell(std::string(kernel));
+        t.cell(ns);
+        t.cell(ns / listed);
+        t.cell(listed);
+        t.end_row();
+    }
     if (records)
         std::fprintf(stderr, "bench-kernels: touch %.1f ns per pass (%.1f listed pairs, %.1f contacts, %.2f ns/pair)\n",
                      touch_call, listed, contacts / calls, touch_call / listed);
     else
         std::fprintf(stderr, "bench-kernels: touch: this CPU has no AVX-512, the engine tests one pair at a time\n");
-    std::fprintf(stderr, "bench-kernels: build %.0f ns per build (%.1f listed pairs, %.2f ns/pair)\n", build_call,
-                 listed, build_call / listed);
+    std::fprintf(stderr, "bench-kernels: build by the columns %.0f ns per build (%.1f listed pairs, %.2f ns/pair)\n",
+                 build_call, listed, build_call / listed);
+    if (all_pairs)
+        std::fprintf(stderr, "bench-kernels: build by every pair %.0f ns per build (%.2f ns/pair)\n", pairs_call,
+                     pairs_call / listed);
+    else
+        std::fprintf(stderr, "bench-kernels: build by every pair: not on this CPU, or more than %zu disks\n",
+                     vt::Neighbours::max_all_pairs);
 }
 
 }  // namespace
@@ -182,8 +198,10 @@ int main(int argc, char** argv) {
         po::options_description opts(
             "Usage: bench-kernels [options]\n"
             "Two kernels of dem's step timed alone on states of the scene: the touch test and gathering of\n"
-            "the contact law (touch, where the CPU has AVX-512) and the neighbour-list build (build), in ns\n"
-            "per call and per listed pair; a table on standard output, a summary on standard error.\n"
+            "the contact law (touch, where the CPU has AVX-512) and the neighbour-list build, by the columns\n"
+            "(build-columns) and, up to 200 disks where the CPU has AVX-512, by every pair (build-all-pairs,\n"
+            "the engine's choice there), in ns per call and per listed pair; a table on standard output, a\n"
+            "summary on standard error.\n"
             "Example: taskset -c 0 bench-kernels --set friction.mu=0 > kernels.tsv\nOptions");
         opts.add_options()("help,h", "show this help and exit")
             ("scene", po::value(&st.scene)->default_value(st.scene), "the scene (run from the source tree), one species")

@@ -354,6 +354,11 @@ bool Engine::use_contact_records(bool on) {
     return use_records_;
 }
 
+bool Engine::use_all_pairs(bool on) {
+    all_pairs_ = on;
+    return nb_.use_all_pairs(on);
+}
+
 Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
 Engine& Engine::operator=(Engine&&) noexcept = default;
@@ -446,6 +451,7 @@ void Engine::prepare() {
 
 void Engine::start_lists() {
     nb_.configure(n_, 2 * max_radius_, skin_cap_, scene_.width, scene_.friction());
+    nb_.use_all_pairs(all_pairs_);
     const std::size_t bad = build_lists();
     if (bad != Neighbours::all_finite) fail(bad, "non-finite position");
     find_near_walls();

@@ -123,6 +123,9 @@ public:
     // per-disk records (dem/records.hpp): where the CPU has AVX-512, unless
     // turned off (tests: both give the same bits). Returns whether they do.
     bool use_contact_records(bool on);
+    // Likewise whether the neighbour list tests every pair of a small bed
+    // (Neighbours::use_all_pairs), or sorts it into columns.
+    bool use_all_pairs(bool on);
 
     const State& state() const {
         require_whole("state()");
@@ -194,6 +197,7 @@ private:
     std::unique_ptr<PairBatch> batch_;
     ContactRecords records_;
     bool use_records_ = false;
+    bool all_pairs_ = true;  // use_all_pairs(), again at every configure of the list
     double xi_dt_ = 0;  // how far the tangential springs advance per force evaluation
     bool half_kick_owed_ = false;  // run(steps, Velocities::owed)
     // The bottom's position and velocity at time bottom_t_ (move_bottom()).

@@ -18,11 +18,13 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     history_ = history;
     wide_window_ = wide_sweep_window();
     wide_carry_ = wide_spring_carry();
+    use_all_pairs(true);
     built_ = false;  // builds_ goes on: it counts over the list's life
     x0_.assign(n, 0);
     y0_.assign(n, 0);
     skin_.assign(n, 0);
     trigger2_.assign(n, 0);
+    reach_.assign(n + 8, NAN);  // the padding of the build by every pair
     order_.resize(n);
     for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
     column_of_.assign(n, 0);
@@ -42,8 +44,9 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
         v->clear();
         v->reserve(12 * n);
     }
-    swept_first_.assign(12 * n, 0);
-    swept_second_.assign(12 * n, 0);
+    // The build by every pair (use_all_pairs) may keep all n (n - 1) / 2 pairs.
+    swept_first_.assign(std::max(12 * n, n <= max_all_pairs ? all_pairs_room(n) : 0), 0);
+    swept_second_.assign(swept_first_.size(), 0);
     xi_.clear();
     if (history_) {
         xi_.reserve(12 * n);
@@ -111,6 +114,11 @@ VT_CLONES double clamp_skins(std::size_t n, const double* __restrict skin, doubl
 }
 
 }  // namespace
+
+bool Neighbours::use_all_pairs(bool on) {
+    all_pairs_ = on && n_ <= max_all_pairs ? wide_all_pairs() : nullptr;
+    return all_pairs_ != nullptr;
+}
 
 std::size_t Neighbours::update(const double* x, const double* y, const double* skin, double frame_dy) {
     return !built_ || some_moved(n_, x, y, x0_.data(), y0_.data(), trigger2_.data(), frame_dy) ? build(x, y, skin)
@@ -257,6 +265,27 @@ std::size_t Neighbours::build(const double* x, const double* y, const double* sk
     }
     swept_ = 0;
     const double widest = clamp_skins(n_, skin, max_skin_, skin_.data(), trigger2_.data()) + cutoff_ / 2;
+    if (all_pairs_) {
+        // The positions, and the half reaches as the columns' hs_, in arrays
+        // padded for the blocks (all_pairs.hpp).
+        std::copy(x, x + n_, xs_.begin());
+        std::copy(y, y + n_, ys_.begin());
+        for (std::size_t k = 0; k < n_; ++k) reach_[k] = cutoff_ / 2 + skin_[k];
+        // The pairs by first disk end each disk's run in counts_, as after sort_pairs().
+        const std::size_t m = all_pairs_(xs_.data(), ys_.data(), reach_.data(), n_, swept_first_.data(),
+                                         swept_second_.data(), counts_.data());
+        first_.assign(swept_first_.begin(), swept_first_.begin() + static_cast<std::ptrdiff_t>(m));
+        second_.assign(swept_second_.begin(), swept_second_.begin() + static_cast<std::ptrdiff_t>(m));
+    } else {
+        by_columns(x, y, widest);
+    }
+    if (history_) carry_history();
+    std::copy(x, x + n_, x0_.begin());
+    std::copy(y, y + n_, y0_.begin());
+    return all_finite;
+}
+
+void Neighbours::by_columns(const double* x, const double* y, double widest) {
     sort_into_columns(x, y);
     // Column c at slots column_start_[c] + c on, its sentinel after it.
     for (int c = 0; c < columns_; ++c) {
@@ -283,10 +312,6 @@ std::size_t Neighbours::build(const double* x, const double* y, const double* sk
     if (wide_window_) sweep(wide_window_);
     else sweep([](const auto&... args) { return sweep_window(args...); });
     sort_pairs();
-    if (history_) carry_history();
-    std::copy(x, x + n_, x0_.begin());
-    std::copy(y, y + n_, y0_.begin());
-    return all_finite;
 }
 
 }  // namespace vt

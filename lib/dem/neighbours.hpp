@@ -7,7 +7,9 @@
 // and its right neighbour (one disk's window at a time, sweep.hpp: eight
 // candidates at a time where the CPU has AVX-512), then orders the pairs by
 // (first, second) with a counting sort: O(N) per build, no allocation once
-// the buffers have grown to the bed's size.
+// the buffers have grown to the bed's size. Up to max_all_pairs disks, where
+// the CPU has AVX-512, it tests every pair instead (all_pairs.hpp), which
+// costs less there; both keep the same pairs, by the same arithmetic.
 //
 // The list is rebuilt when some disk k has moved more than its skin s_k
 // since the last build. A pair left out was at least cutoff + s_i + s_j
@@ -43,6 +45,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/all_pairs.hpp"
 #include "dem/springs.hpp"
 #include "dem/sweep.hpp"
 
@@ -101,6 +104,10 @@ public:
         wide_window_ = on ? wide_sweep_window() : nullptr;
         return wide_window_ != nullptr;
     }
+    // Likewise whether the build tests every pair (all_pairs.hpp): where
+    // the CPU has AVX-512 and the bed has at most max_all_pairs disks.
+    static constexpr std::size_t max_all_pairs = 200;
+    bool use_all_pairs(bool on);
     // Likewise whether a rebuild carries the springs by runs, sixteen at a
     // time (springs.hpp), or by the merge walk.
     bool use_wide_carry(bool on) {
@@ -115,6 +122,7 @@ public:
     void restore(const CheckpointReader& r);
 
 private:
+    void by_columns(const double* x, const double* y, double widest);  // the pairs of build(), by the columns
     void sort_into_columns(const double* x, const double* y);
     template <class Window>
     void add_pairs(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1, bool same, double widest,
@@ -128,20 +136,24 @@ private:
     bool history_ = false;
     SweepWindow wide_window_ = nullptr;  // the wide sweep, or nullptr: one candidate at a time
     SpringCarry wide_carry_ = nullptr;   // the springs carried by runs, or nullptr: the merge walk
+    AllPairs all_pairs_ = nullptr;       // the build by every pair, or nullptr: by the columns
     std::int64_t builds_ = 0;
     bool built_ = false;  // since the last configure(): update() builds first if not
     std::vector<std::uint32_t> first_, second_;
     std::vector<double> xi_;
     std::vector<double> x0_, y0_;                // positions at the last build
     std::vector<double> skin_, trigger2_;        // each disk's skin at the last build, and its square
+    std::vector<double> reach_;                  // and its half reach, cutoff/2 + skin (by every pair)
     std::vector<std::uint32_t> order_;           // disks sorted by (column, y)
     std::vector<double> xs_, ys_, hs_;           // their positions and half reaches (cutoff/2 + skin) in
     std::vector<std::uint32_t> ids_;             // that order, and their indices, each column ended by a sentinel,
                                                  // and 8 entries of padding for the wide window and
-                                                 // the start of the window (add_pairs)
+                                                 // the start of the window (add_pairs); by every pair,
+                                                 // the positions in index order
     std::vector<int> column_of_;                 // column of each disk at this build
     std::vector<std::size_t> column_start_;      // ranges of order_ per column
-    // Scratch of a build: the sweep's pairs (swept_ of them) before sorting,
+    // Scratch of a build: the sweep's pairs (swept_ of them) before sorting
+    // (or those of the build by every pair, in order),
     // the counting sorts' counts and intermediate order, and (history) the
     // previous list.
     std::vector<std::uint32_t> swept_first_, swept_second_, counts_, sorted_first_, sorted_second_;

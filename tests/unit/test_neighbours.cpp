@@ -126,6 +126,7 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
     // disk with a skin of its own, drawn anew for every build, and some
     // skins beyond the largest (clamped); the list must hold every pair
     // closer than the cutoff (2 r_max) at all times.
+    for (const bool every_pair : {false, true})
     for (const double width : {1.2, 11.0, 40.0}) {
         const std::size_t n = 120;
         const double cutoff = 1.0, max_skin = 0.3;
@@ -141,6 +142,7 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
         }
         vt::Neighbours nb;
         nb.configure(n, cutoff, max_skin, width, false);
+        if (nb.use_all_pairs(every_pair) != every_pair) WARN("this CPU has no AVX-512: the list is built by the columns");
         draw_skins();
         REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
         std::int64_t missing = 0, malformed = 0, checks = 0;
@@ -175,7 +177,8 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
                         missing += listed[i * n + j] == 0;
                     }
         }
-        INFO("width " << width << ": " << checks << " contacts checked, " << nb.builds() << " builds");
+        INFO("width " << width << (every_pair ? " by every pair" : " by the columns") << ": " << checks
+                      << " contacts checked, " << nb.builds() << " builds");
         CHECK(checks > 10000);
         CHECK(missing == 0);
         CHECK(malformed == 0);
@@ -262,15 +265,17 @@ TEST_CASE("neighbours: the engine measures displacements in the bed's frame", "[
     CHECK(e.stats().max_overlap == 0);  // nothing touched
 }
 
-TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep does", "[dem][neighbours]") {
+TEST_CASE("neighbours: the wide sweep and the build by every pair list the pairs the one-at-a-time sweep does",
+          "[dem][neighbours]") {
     // sweep.hpp: eight candidates at a time (AVX-512) must keep exactly the
-    // candidates one at a time keeps. Beds at the paper's density (~1 disk
+    // candidates one at a time keeps, and so must the build that tests
+    // every pair of a small bed (all_pairs.hpp). Beds at the paper's density (~1 disk
     // per unit area) and at four times it, where a window's area (some 1.6
     // by 1.2 to 3.2 by 1.8 at these skins and columns) holds ~8 to ~23
     // candidates on average and so spans one to three blocks of eight, one
     // to 25 columns, skins drawn per disk with some at the cap, and pairs
     // placed at exactly their reach (kept by neither: the test is `<`).
-    vt::Neighbours wide, one;
+    vt::Neighbours wide, one, every;
     std::int64_t pairs = 0, states = 0;
     for (const double width : {1.2, 11.0, 40.0}) {
         for (const double area : {1.0, 0.25}) {
@@ -280,8 +285,12 @@ TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep do
             std::vector<double> x(n), y(n), skin(n);
             wide.configure(n, cutoff, max_skin, width, false);
             one.configure(n, cutoff, max_skin, width, false);
+            every.configure(n, cutoff, max_skin, width, false);
             if (!wide.use_wide_sweep(true)) WARN("this CPU has no AVX-512: both lists come from the one-at-a-time sweep");
             REQUIRE_FALSE(one.use_wide_sweep(false));
+            REQUIRE_FALSE(wide.use_all_pairs(false));
+            REQUIRE_FALSE(one.use_all_pairs(false));
+            if (!every.use_all_pairs(true)) WARN("this CPU has no AVX-512: no build by every pair");
             const double height = static_cast<double>(n) * area / width;
             for (int round = 0; round < 200; ++round) {
                 for (std::size_t k = 0; k < n; ++k) {
@@ -297,10 +306,13 @@ TEST_CASE("neighbours: the wide sweep lists the pairs the one-at-a-time sweep do
                 y[1] = y[0] + cutoff + 0.5;
                 REQUIRE(wide.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
                 REQUIRE(one.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+                REQUIRE(every.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
                 REQUIRE(wide.pairs() == one.pairs());
+                REQUIRE(every.pairs() == one.pairs());
                 bool same = true, reach_pair = false;
                 for (std::size_t p = 0; p < one.pairs(); ++p) {
                     same = same && wide.first()[p] == one.first()[p] && wide.second()[p] == one.second()[p];
+                    same = same && every.first()[p] == one.first()[p] && every.second()[p] == one.second()[p];
                     reach_pair = reach_pair || (one.first()[p] == 0 && one.second()[p] == 1);
                 }
                 REQUIRE(same);
@@ -323,6 +335,7 @@ TEST_CASE("neighbours: the springs carried by runs are the merge walk's, bit for
     vt::Neighbours wide, walk;
     std::int64_t carried = 0, differing = 0;
     std::size_t longest = 0;
+    for (const bool every_pair : {false, true})  // the runs' ends from the counting sort, or the build by every pair
     for (const double area : {1.0, 0.25}) {
         const std::size_t n = 200;
         const double width = 11, cutoff = 1.0, max_skin = 0.3;
@@ -338,6 +351,8 @@ TEST_CASE("neighbours: the springs carried by runs are the merge walk's, bit for
         walk.configure(n, cutoff, max_skin, width, true);
         if (!wide.use_wide_carry(true)) WARN("this CPU has no AVX-512: both lists carry by the merge walk");
         REQUIRE_FALSE(walk.use_wide_carry(false));
+        if (wide.use_all_pairs(every_pair) != every_pair || walk.use_all_pairs(every_pair) != every_pair)
+            WARN("this CPU has no AVX-512: the lists are built by the columns");
         REQUIRE(wide.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
         REQUIRE(walk.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
         for (int round = 0; round < 100; ++round) {
@@ -368,6 +383,67 @@ TEST_CASE("neighbours: the springs carried by runs are the merge walk's, bit for
     CHECK(differing == 0);
     CHECK(carried > 10000);
     CHECK(longest > 16);
+}
+
+TEST_CASE("neighbours: the build by every pair lists a heap whole, from one disk to the most it takes",
+          "[dem][neighbours]") {
+    // Every disk within reach of every other: all n (n - 1) / 2 pairs, in
+    // canonical order, as the columns list them, for beds of one disk, of
+    // less than a block of eight, of whole blocks and a disk more, and at
+    // the largest size built by every pair; one disk more is built by the
+    // columns (neighbours.hpp).
+    const std::size_t most = vt::Neighbours::max_all_pairs;
+    for (const std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{8}, std::size_t{9},
+                                std::size_t{16}, std::size_t{17}, most, most + 1}) {
+        vt::Rng rng(n);
+        std::vector<double> x(n), y(n), skin(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            x[k] = 5 + 0.3 * rng.uniform();
+            y[k] = 2 + 0.3 * rng.uniform();
+            skin[k] = 0.1 * rng.uniform();
+        }
+        vt::Neighbours every, columns;
+        every.configure(n, 1.0, 0.3, 11.0, false);
+        columns.configure(n, 1.0, 0.3, 11.0, false);
+        REQUIRE_FALSE(columns.use_all_pairs(false));
+        const bool by_pairs = every.use_all_pairs(true);
+        if (n > most) CHECK_FALSE(by_pairs);
+        else if (!by_pairs) WARN("this CPU has no AVX-512: no build by every pair");
+        REQUIRE(every.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+        REQUIRE(columns.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
+        INFO(n << " disks");
+        REQUIRE(every.pairs() == n * (n - 1) / 2);
+        REQUIRE(columns.pairs() == every.pairs());
+        std::size_t p = 0, wrong = 0;
+        for (std::uint32_t i = 0; i < n; ++i)
+            for (std::uint32_t j = i + 1; j < n; ++j, ++p)
+                wrong += every.first()[p] != i || every.second()[p] != j || columns.first()[p] != i ||
+                         columns.second()[p] != j;
+        CHECK(wrong == 0);
+    }
+}
+
+TEST_CASE("neighbours: the trajectory does not depend on how the list is built", "[dem][neighbours]") {
+    // The 100-disk paper scenes are built by every pair where the CPU has
+    // AVX-512, and by the columns otherwise: both paper scenes, with and
+    // without friction, give the same bits either way.
+    for (const char* scene : {"uniform", "segregated"})
+    for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
+        vt::Engine every(vt_test::paper_scene(scene, {mu}));
+        vt::Engine columns(vt_test::paper_scene(scene, {mu}));
+        if (!every.use_all_pairs(true)) WARN("this CPU has no AVX-512: both runs build the list by the columns");
+        REQUIRE_FALSE(columns.use_all_pairs(false));
+        every.run(20000);
+        columns.run(20000);
+        INFO(scene << " " << mu);
+        CHECK(every.stats().rebuilds == columns.stats().rebuilds);
+        CHECK(every.state().x == columns.state().x);
+        CHECK(every.state().y == columns.state().y);
+        CHECK(every.state().vx == columns.state().vx);
+        CHECK(every.state().vy == columns.state().vy);
+        CHECK(every.state().w == columns.state().w);
+        CHECK(every.state().xi_bottom == columns.state().xi_bottom);
+    }
 }
 
 TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") {
