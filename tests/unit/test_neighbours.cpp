@@ -142,7 +142,8 @@ TEST_CASE("neighbours: every pair within the cutoff is listed after every update
         }
         vt::Neighbours nb;
         nb.configure(n, cutoff, max_skin, width, false);
-        if (nb.use_all_pairs(every_pair) != every_pair) WARN("this CPU has no AVX-512: the list is built by the columns");
+        if (nb.use_all_pairs(every_pair) != every_pair)
+            WARN("this CPU has no AVX-512: the list is built by the columns");
         draw_skins();
         REQUIRE(nb.build(x.data(), y.data(), skin.data()) == vt::Neighbours::all_finite);
         std::int64_t missing = 0, malformed = 0, checks = 0;
@@ -423,29 +424,6 @@ TEST_CASE("neighbours: the build by every pair lists a heap whole, from one disk
     }
 }
 
-TEST_CASE("neighbours: the trajectory does not depend on how the list is built", "[dem][neighbours]") {
-    // The 100-disk paper scenes are built by every pair where the CPU has
-    // AVX-512, and by the columns otherwise: both paper scenes, with and
-    // without friction, give the same bits either way.
-    for (const char* scene : {"uniform", "segregated"})
-    for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
-        vt::Engine every(vt_test::paper_scene(scene, {mu}));
-        vt::Engine columns(vt_test::paper_scene(scene, {mu}));
-        if (!every.use_all_pairs(true)) WARN("this CPU has no AVX-512: both runs build the list by the columns");
-        REQUIRE_FALSE(columns.use_all_pairs(false));
-        every.run(20000);
-        columns.run(20000);
-        INFO(scene << " " << mu);
-        CHECK(every.stats().rebuilds == columns.stats().rebuilds);
-        CHECK(every.state().x == columns.state().x);
-        CHECK(every.state().y == columns.state().y);
-        CHECK(every.state().vx == columns.state().vx);
-        CHECK(every.state().vy == columns.state().vy);
-        CHECK(every.state().w == columns.state().w);
-        CHECK(every.state().xi_bottom == columns.state().xi_bottom);
-    }
-}
-
 TEST_CASE("neighbours: a non-finite position is reported", "[dem][neighbours]") {
     std::vector<double> x = {1, 2, 3}, y = {1, 1, 1}, skin = {0.15, 0.15, 0.15};
     vt::Neighbours nb;
@@ -594,25 +572,42 @@ TEST_CASE("neighbours: the trajectory does not depend on the skins", "[dem][neig
         }
 }
 
+namespace {
+
+// Both paper scenes (one species and two), with and without friction, run
+// 20 000 steps with the engine's path `use` on and off: the same bits.
+void check_same_runs(bool (vt::Engine::*use)(bool), const char* unavailable) {
+    for (const char* scene : {"uniform", "segregated"})
+    for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
+        vt::Engine on(vt_test::paper_scene(scene, {mu}));
+        vt::Engine off(vt_test::paper_scene(scene, {mu}));
+        if (!(on.*use)(true)) WARN(unavailable);
+        REQUIRE_FALSE((off.*use)(false));
+        on.run(20000);
+        off.run(20000);
+        INFO(scene << " " << mu);
+        CHECK(on.stats().rebuilds == off.stats().rebuilds);
+        CHECK(on.state().x == off.state().x);
+        CHECK(on.state().y == off.state().y);
+        CHECK(on.state().vx == off.state().vx);
+        CHECK(on.state().vy == off.state().vy);
+        CHECK(on.state().w == off.state().w);
+        CHECK(on.state().xi_bottom == off.state().xi_bottom);
+    }
+}
+
+}  // namespace
+
 TEST_CASE("neighbours: the trajectory does not depend on how the contact law gathers its inputs", "[dem][neighbours]") {
     // Where the CPU has AVX-512 the touch test and the law's inputs come
     // from per-disk records (dem/records.hpp), one pair at a time
-    // elsewhere: both paper scenes (one species and two), with and without
-    // friction, give the same bits either way.
-    for (const char* scene : {"uniform", "segregated"})
-    for (const char* mu : {"friction.mu=0", "friction.mu=0.5"}) {
-        vt::Engine records(vt_test::paper_scene(scene, {mu}));
-        vt::Engine one(vt_test::paper_scene(scene, {mu}));
-        if (!records.use_contact_records(true)) WARN("this CPU has no AVX-512: both runs gather one quantity at a time");
-        REQUIRE_FALSE(one.use_contact_records(false));
-        records.run(20000);
-        one.run(20000);
-        INFO(scene << " " << mu);
-        CHECK(records.state().x == one.state().x);
-        CHECK(records.state().y == one.state().y);
-        CHECK(records.state().vx == one.state().vx);
-        CHECK(records.state().vy == one.state().vy);
-        CHECK(records.state().w == one.state().w);
-        CHECK(records.state().xi_bottom == one.state().xi_bottom);
-    }
+    // elsewhere.
+    check_same_runs(&vt::Engine::use_contact_records,
+                    "this CPU has no AVX-512: both runs gather one quantity at a time");
+}
+
+TEST_CASE("neighbours: the trajectory does not depend on how the list is built", "[dem][neighbours]") {
+    // The 100-disk paper scenes are built by every pair where the CPU has
+    // AVX-512, and by the columns otherwise.
+    check_same_runs(&vt::Engine::use_all_pairs, "this CPU has no AVX-512: both runs build the list by the columns");
 }
