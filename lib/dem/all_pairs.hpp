@@ -26,7 +26,7 @@ inline std::size_t all_pairs_room(std::size_t n) { return n * (n - 1) / 2 + 8; }
 
 // AVX-512 (F and VL); nullptr where the CPU or the compiler has no AVX-512,
 // where the columns build every bed (one pair at a time, the 100-disk
-// bed's 4950 pairs would be eight times the tests of the blocks here).
+// bed's 4950 pairs would be seven times the 669 tests of the blocks here).
 AllPairs wide_all_pairs();
 
 }  // namespace vt
