@@ -21,7 +21,10 @@
 #                               none: wherever the kernel puts them
 #   BENCH_REPEAT [3]            passes of the short figures; the best counts
 #   DEM_STEPS [2000000]         steps of bench-dem per pass
-#   LAMMPS_STEPS [500000]       steps of the LAMMPS peer per pass
+#   LAMMPS_STEPS [500000]       steps of the LAMMPS peer per pass and skin
+#   LAMMPS_SKINS [0.5 0.7 1 1.3]  the peer's Verlet skins tried in every pass, in
+#                               diameters; its figure is the best pass at the skin
+#                               whose median over the passes is the highest
 #   PIPE_STEPS [1000000]        steps of dem alone and of dem | cellify
 #   SCALING_SIZES [100 400 1600 6400], SCALING_WORK [1e8] particle-steps per size
 #   MEMORY_STEPS [1000000 30000000]   the short and the long run
@@ -54,6 +57,8 @@ lmp=${LMP:-$(command -v lmp || echo none)}
 repeat=${BENCH_REPEAT:-3}
 dem_steps=${DEM_STEPS:-2000000}
 lammps_steps=${LAMMPS_STEPS:-500000}
+read -r -a lammps_skins <<< "${LAMMPS_SKINS:-0.5 0.7 1 1.3}"
+[[ ${#lammps_skins[@]} -gt 0 ]] || die "LAMMPS_SKINS: no skin"
 pipe_steps=${PIPE_STEPS:-1000000}
 read -r -a sizes <<< "${SCALING_SIZES:-100 400 1600 6400}"
 scaling_work=${SCALING_WORK:-1e8}
@@ -114,6 +119,10 @@ min() { tr ' ' '\n' | awk 'NF && (m == "" || $1 < m) { m = $1 } END { print m }'
 max() { tr ' ' '\n' | awk 'NF && (m == "" || $1 > m) { m = $1 } END { print m }'; }
 sum() { tr ' ' '\n' | awk 'NF { s += $1 } END { print s }'; }
 mean() { tr ' ' '\n' | awk 'NF { s += $1; n++ } END { print s / n }'; }
+median() {
+    tr ' ' '\n' | awk 'NF' | sort -g |
+        awk '{ r[++n] = $1 } END { print n % 2 ? r[(n + 1) / 2] : (r[n / 2] + r[n / 2 + 1]) / 2 }'
+}
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { print a / b }'; }  # ratio A B: A / B
 # span FROM FILE...: seconds from FROM's last modification to the latest of the FILEs'.
 span() { stat -c %.3Y "$@" | awk 'NR == 1 { a = $1; next } $1 > b { b = $1 } END { print b - a }'; }
@@ -154,10 +163,12 @@ peer() {
     awk '/^lammps-peer: atoms/ && $3 != $5 {
         printf "bench: warning: LAMMPS lost %d of %d disks (%s)\n", $5 - $3, $5, FILENAME > "/dev/stderr" }' "$dir/log.lammps"
 }
-# peer_pass DIR: steps/s of one pass of the peer set up in DIR (peer_setup),
-# lammps_steps steps, binary dump to /dev/null every sample_every steps.
+# peer_pass DIR SKIN: steps/s of one pass of the peer set up in DIR
+# (peer_setup) with a Verlet skin of SKIN diameters, lammps_steps steps,
+# binary dump to /dev/null every sample_every steps.
 peer_pass() {
-    peer "$1" -var steps "$lammps_steps" -var dump "$1/null.bin"
+    peer "$1" -var steps "$lammps_steps" -var dump "$1/null.bin" \
+        -var skin "$(awk -v s="$2" -v d="$(key particles.diameter)" 'BEGIN { printf "%.17g\n", s * d }')"
     awk '/^Performance:/ { for (k = 2; k <= NF; k++) if ($k == "timesteps/s") r = $(k - 1) } END { print r }' \
         "$1/log.lammps"
 }
@@ -177,10 +188,30 @@ machine() {
     done
 }
 
+# peer_skins VARIANT RATES: of "SKIN RATE" lines, one a pass and skin, a
+# row for each skin of lammps_skins (its best pass, and its median), and
+# peer_top set to "SKIN BEST" of the skin whose median is the highest (the
+# first of equals).
+peer_skins() {
+    local s here med top_med=""
+    peer_top=""
+    for s in "${lammps_skins[@]}"; do
+        here=$(awk -v s="$s" '$1 == s { print $2 }' <<< "$2")
+        med=$(median <<< "$here")
+        record "lammps-$1-skin-$s" "$(max <<< "$here")" "steps/s (median $med)" -
+        if [[ -z $peer_top ]] || awk -v a="$med" -v b="$top_med" 'BEGIN { exit !(a > b) }'; then
+            peer_top="$s $(max <<< "$here")" top_med=$med
+        fi
+    done
+}
 # dem on the uniform scene, one core, binary stream to /dev/null every
-# sample_every steps (bench-dem: frictionless and mu = 0.5).
+# sample_every steps (bench-dem: frictionless and mu = 0.5). The peer runs
+# at every skin of lammps_skins in every pass: a LAMMPS user would pick the
+# skin that runs fastest, and which one that is depends on the variant and
+# the machine (docs/performance.md, session 24).
 fig_dem() {
-    local r free="" fric="" peer_free="" peer_fric="" lf=$out/lammps/frictionless lm=$out/lammps/friction
+    local r s free="" fric="" peer_free="" peer_fric="" lf=$out/lammps/frictionless lm=$out/lammps/friction
+    local skin_free="nan nan" skin_fric="nan nan" peer_top
     if [[ $lmp != none ]]; then  # the same two variants as bench-dem
         peer_setup "$lf" --set friction.mu=0
         peer_setup "$lm" --set friction.mu=0.5
@@ -192,12 +223,26 @@ fig_dem() {
         free="$free $(awk '$2 == "frictionless" { for (k = 3; k <= NF; k++) if ($k == "steps/s") print $(k - 1) }' "$out/logs/bench-dem.log")"
         fric="$fric $(awk '$2 == "friction" { for (k = 3; k <= NF; k++) if ($k == "steps/s") print $(k - 1) }' "$out/logs/bench-dem.log")"
         if [[ $lmp != none ]]; then
-            peer_free="$peer_free $(peer_pass "$lf")"
-            peer_fric="$peer_fric $(peer_pass "$lm")"
+            for s in "${lammps_skins[@]}"; do
+                peer_free="$peer_free"$'\n'"$s $(peer_pass "$lf" "$s")"
+                peer_fric="$peer_fric"$'\n'"$s $(peer_pass "$lm" "$s")"
+            done
         fi
     done
-    record dem-frictionless "$(max <<< "$free")" steps/s ">= 1.0e6" "$(max <<< "${peer_free:-nan}")"
-    record dem-friction "$(max <<< "$fric")" steps/s ">= 0.7e6" "$(max <<< "${peer_fric:-nan}")"
+    # The peer's skin: the one whose median over the passes is the highest;
+    # its figure, its best pass there, as ours is our best pass.
+    if [[ $lmp != none ]]; then
+        peer_skins frictionless "$peer_free"
+        skin_free=$peer_top
+        peer_skins friction "$peer_fric"
+        skin_fric=$peer_top
+    fi
+    record dem-frictionless "$(max <<< "$free")" steps/s ">= 1.0e6" "${skin_free#* }"
+    record dem-friction "$(max <<< "$fric")" steps/s ">= 0.7e6" "${skin_fric#* }"
+    if [[ $lmp != none ]]; then
+        record lammps-skin-frictionless "${skin_free% *}" "d (the peer's)" -
+        record lammps-skin-friction "${skin_fric% *}" "d (the peer's)" -
+    fi
 }
 
 fig_cellify() {

@@ -80,8 +80,11 @@ awk -v src="$scene" -v dir="$dir" -v start="$start" '
         printf "variable gamman_wall equal %.17g\n", f * eta / m
         printf "variable gammat_wall equal %.17g\n", ete * f * eta / m
         printf "variable dampflag equal %d\n", (mu > 0 && ete > 0)
-        # The Verlet skin of lib/dem/engine.cpp: half the largest diameter.
-        printf "variable skin equal %.17g\n", 0.5 * d
+        # The Verlet skin of LAMMPS, one for all atoms: half a diameter, the
+        # cap of ours (lib/dem/engine.cpp), unless the command line gives
+        # another (-var skin: an index variable, which that overrides;
+        # pipelines/bench.sh tries several).
+        printf "variable skin index %.17g\n", 0.5 * d
         printf "variable amplitude equal %s\n", a
         printf "variable omega equal %s\n", om
         printf "variable y_lo equal -%s\n", a

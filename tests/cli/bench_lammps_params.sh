@@ -35,6 +35,10 @@ dt=$("$BIN/dem" --describe "$scene" | awk '$1 == "scene.derived.dt" { print $2 }
 expect "$scratch/fric" dt "$dt"
 grep -q '^variable side_wiggle string ""$' "$scratch/fric/params.lmp" || fail "fixed side walls got a wiggle"
 grep -q '^variable bottom_wiggle string "wiggle y ' "$scratch/fric/params.lmp" || fail "the bottom has no wiggle"
+# The skin: half a diameter, an index variable, so that a -var skin of the
+# command line (pipelines/bench.sh tries several) overrides it.
+grep -q '^variable skin index 0.5$' "$scratch/fric/params.lmp" ||
+    fail "skin: '$(grep 'variable skin' "$scratch/fric/params.lmp")', expected an index variable of 0.5"
 
 # The data file: 100 atoms, at the lowest point of the bottom (y_lo + r at
 # the least, give or take an overlap), velocities in the vessel frame.
@@ -59,8 +63,13 @@ if command -v lmp > /dev/null; then
             -var params "$scratch/$v/params.lmp" -var steps 2000 -var dump "$scratch/$v/null.bin" ||
             fail "lmp on $v: $(tail -n 3 "$scratch/$v/log")"
         grep -q '^lammps-peer: atoms 100 of 100$' "$scratch/$v/log" || fail "lmp on $v lost disks: $(grep lammps-peer "$scratch/$v/log")"
+        grep -q '^neighbor 0.5 bin$' "$scratch/$v/log" || fail "lmp on $v: not params.lmp's skin of 0.5"
     done
-    echo "ok: parameters, data file, refusal; lmp runs both variants"
+    OMP_NUM_THREADS=1 lmp -nocite -screen none -log "$scratch/skin.log" -in "$SRC/bench/lammps/uniform.in" \
+        -var params "$scratch/fric/params.lmp" -var steps 10 -var dump "$scratch/fric/null.bin" -var skin 1.3 ||
+        fail "lmp with -var skin 1.3: $(tail -n 3 "$scratch/skin.log")"
+    grep -q '^neighbor 1.3 bin$' "$scratch/skin.log" || fail "-var skin 1.3 did not set the skin: $(grep '^neighbor' "$scratch/skin.log")"
+    echo "ok: parameters, data file, refusal; lmp runs both variants, at params.lmp's skin and at one given"
 else
     echo "ok: parameters, data file, refusal (no lmp: the input was not run)"
 fi
