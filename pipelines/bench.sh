@@ -3,7 +3,8 @@
 # its target on stdout, and the same as a table in OUT/bench.tsv (figure,
 # value, unit, target, pass, lammps_value, lammps_ratio). Where LAMMPS is
 # installed (lmp), the dem figures are measured side by side with the LAMMPS
-# peer (bench/lammps/uniform.in) and the ratio ours/LAMMPS is printed.
+# peer (bench/lammps/uniform.in), at the fastest of several Verlet skins,
+# and the ratio ours/LAMMPS is printed.
 # Benchmarks, not tests: a missed target is reported, the exit status is 0.
 #
 # Usage: pipelines/bench.sh BIN OUT [FIGURE ...]   (from the source tree)
