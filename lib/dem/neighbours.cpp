@@ -24,7 +24,6 @@ void Neighbours::configure(std::size_t n, double cutoff, double max_skin, double
     y0_.assign(n, 0);
     skin_.assign(n, 0);
     trigger2_.assign(n, 0);
-    reach_.assign(n + 8, NAN);  // the padding of the build by every pair
     order_.resize(n);
     for (std::size_t k = 0; k < n; ++k) order_[k] = static_cast<std::uint32_t>(k);
     column_of_.assign(n, 0);
@@ -266,13 +265,15 @@ std::size_t Neighbours::build(const double* x, const double* y, const double* sk
     swept_ = 0;
     const double widest = clamp_skins(n_, skin, max_skin_, skin_.data(), trigger2_.data()) + cutoff_ / 2;
     if (all_pairs_) {
-        // The positions, and the half reaches as the columns' hs_, in arrays
-        // padded for the blocks (all_pairs.hpp).
+        // The positions and half reaches in index order, in the columns'
+        // arrays, which have room for the blocks' padding (all_pairs.hpp):
+        // NaN half reaches there, since the columns leave their own values.
         std::copy(x, x + n_, xs_.begin());
         std::copy(y, y + n_, ys_.begin());
-        for (std::size_t k = 0; k < n_; ++k) reach_[k] = cutoff_ / 2 + skin_[k];
+        for (std::size_t k = 0; k < n_; ++k) hs_[k] = cutoff_ / 2 + skin_[k];
+        std::fill_n(hs_.begin() + static_cast<std::ptrdiff_t>(n_), 8, NAN);
         // The pairs by first disk end each disk's run in counts_, as after sort_pairs().
-        const std::size_t m = all_pairs_(xs_.data(), ys_.data(), reach_.data(), n_, swept_first_.data(),
+        const std::size_t m = all_pairs_(xs_.data(), ys_.data(), hs_.data(), n_, swept_first_.data(),
                                          swept_second_.data(), counts_.data());
         first_.assign(swept_first_.begin(), swept_first_.begin() + static_cast<std::ptrdiff_t>(m));
         second_.assign(swept_second_.begin(), swept_second_.begin() + static_cast<std::ptrdiff_t>(m));

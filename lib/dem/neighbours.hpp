@@ -143,13 +143,12 @@ private:
     std::vector<double> xi_;
     std::vector<double> x0_, y0_;                // positions at the last build
     std::vector<double> skin_, trigger2_;        // each disk's skin at the last build, and its square
-    std::vector<double> reach_;                  // and its half reach, cutoff/2 + skin (by every pair)
     std::vector<std::uint32_t> order_;           // disks sorted by (column, y)
     std::vector<double> xs_, ys_, hs_;           // their positions and half reaches (cutoff/2 + skin) in
     std::vector<std::uint32_t> ids_;             // that order, and their indices, each column ended by a sentinel,
                                                  // and 8 entries of padding for the wide window and
                                                  // the start of the window (add_pairs); by every pair,
-                                                 // the positions in index order
+                                                 // the positions and half reaches in index order
     std::vector<int> column_of_;                 // column of each disk at this build
     std::vector<std::size_t> column_start_;      // ranges of order_ per column
     // Scratch of a build: the sweep's pairs (swept_ of them) before sorting
