@@ -194,14 +194,14 @@ machine() {
 # peer_top set to "SKIN BEST" of the skin whose median is the highest (the
 # first of equals).
 peer_skins() {
-    local s here med top_med=""
+    local s here best med top_med=""
     peer_top=""
     for s in "${lammps_skins[@]}"; do
         here=$(awk -v s="$s" '$1 == s { print $2 }' <<< "$2")
-        med=$(median <<< "$here")
-        record "lammps-$1-skin-$s" "$(max <<< "$here")" "steps/s (median $med)" -
+        best=$(max <<< "$here") med=$(median <<< "$here")
+        record "lammps-$1-skin-$s" "$best" "steps/s (median $med)" -
         if [[ -z $peer_top ]] || awk -v a="$med" -v b="$top_med" 'BEGIN { exit !(a > b) }'; then
-            peer_top="$s $(max <<< "$here")" top_med=$med
+            peer_top="$s $best" top_med=$med
         fi
     done
 }
