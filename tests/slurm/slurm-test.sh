@@ -224,8 +224,13 @@ steps=$(grep -o "launch task StepId=$job\.[0-9]*" "$tmp/log/slurmd.log" | sort -
 [[ $steps -ge $runs ]] || die "job $job had $steps job steps for $runs runs: not every run went through srun"
 # The most steps running at once, from their starts and ends in slurmd's log:
 # 1 would mean the steps waited for each other (srun without --exact or -c).
+# A step ends at its task's exit, which slurmstepd logs before it tells srun,
+# so before make can start the next run; its "done with job" comes after the
+# cleanup, and a loaded machine logged it after the next step's launch (a
+# count of 3, session 26).
 most=$(awk -v j="$job" '$0 ~ "launch task StepId=" j "\\." { if (++n > m) m = n }
-                        $0 ~ "\\[" j "\\.[0-9]+\\] done with job" { n-- } END { print m + 0 }' "$tmp/log/slurmd.log")
+                        $0 ~ "\\[" j "\\.[0-9]+\\] task [0-9]+ \\([0-9]+\\) exited" { n-- }
+                        END { print m + 0 }' "$tmp/log/slurmd.log")
 [[ $most -eq 2 ]] || die "job $job ran at most $most job steps at once, not 2"
 passed "in an allocation (salloc -n2, RUNNER='$runner'): $runs runs as $steps job steps of job $job, 2 at once; tables and counts = local"
 
